@@ -82,6 +82,19 @@ def _interrupt_behind(exc: BaseException) -> bool:
 
 
 def main(argv=None) -> int:
+    status = _main(argv)
+    if _started_as_command():
+        # The run is over and its output written: an interrupt from now on (while Python
+        # exits) has nothing left to cancel, and would otherwise end the process by the
+        # signal itself (status -2, no message) instead of with the status just computed.
+        try:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # pragma: no cover - not the main thread
+            pass
+    return status
+
+
+def _main(argv=None) -> int:
     command = None
     try:
         signal.signal(signal.SIGINT, signal.default_int_handler)
