@@ -61,6 +61,7 @@ bench: setup
 peer-setup:
 	bash benchmarks/peers/setup_pracmln.sh
 	bash benchmarks/peers/setup_problog.sh
+	bash benchmarks/peers/setup_wfomc.sh
 
 bench-peer: setup
 	$(PY) benchmarks/peer_pracmln.py --out benchmarks/results

@@ -25,6 +25,7 @@ import argparse
 import importlib.util
 import os
 import platform
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -112,15 +113,80 @@ def smokers_rows(pp, sizes, *, limit, log, marginal_method):
     return rows, commit
 
 
-def lifted_rows(lifted, log):
+def lifted_rows(lifted, log, *, results_dir=None):
+    """Lifted inference's rows: its time against domain size (classic smokers, 10^4 and beyond)
+    and ln Z against the WFOMC peer as ratios.
+
+    ``make bench`` runs ``benchmarks/lifted.py`` before this summary, so its ``lifted.md`` in
+    ``results_dir`` is read when it is there (the peer takes minutes: it is not run twice);
+    otherwise the scaling rows (n = 10^4, 10^5) are measured here and the peer rows by
+    ``lifted.peer_rows``.
+    """
+    md = Path(results_dir) / "lifted.md" if results_dir is not None else None
+    if md is not None and md.exists():
+        rows = lifted_rows_from_markdown(md.read_text(encoding="utf-8"))
+        if rows:
+            log(f"lifted rows from {md}")
+            return rows
     if lifted is None or not hasattr(lifted, "peer_rows"):
         log("skip lifted column: benchmarks/lifted.py (with peer_rows) is not on this branch")
         return []
+    out = []
     try:
-        return lifted.peer_rows()
+        out += [{"kind": "scaling", "n": r["n"], "lifted_s": r["lifted_s"],
+                 "answers": r["answers"]} for r in lifted.lifted_scaling(
+                     sizes=(10_000, 100_000), repeat=3)]
+        out += [{"kind": "peer", **r} for r in lifted.peer_rows()]
     except Exception as exc:  # noqa: BLE001 - a missing peer venv must not stop the summary
         log(f"skip lifted column: {type(exc).__name__}: {exc}")
+    return out
+
+
+def _table(text: str, heading: str) -> list[list[str]]:
+    """The cells of the Markdown table under the ``## heading`` line (header and rule dropped)."""
+    lines = text.splitlines()
+    start = next((i for i, line in enumerate(lines) if line.startswith("## " + heading)), None)
+    if start is None:
         return []
+    body = []
+    for line in lines[start + 1:]:
+        if line.startswith("## "):
+            break
+        if line.startswith("|"):
+            body.append([c.strip() for c in line.strip().strip("|").split("|")])
+    return body[2:]
+
+
+def _number(cell: str):
+    try:
+        return float(cell.rstrip("x").replace(",", ""))
+    except ValueError:
+        return None
+
+
+def lifted_rows_from_markdown(text: str) -> list[dict]:
+    """The rows of :func:`lifted_rows` read back from ``benchmarks/lifted.py``'s ``lifted.md``."""
+    rows = []
+    for cells in _table(text, "Lifted vs domain size"):
+        if len(cells) >= 3 and _number(cells[0]) is not None:
+            rows.append({"kind": "scaling", "n": int(_number(cells[0])),
+                         "answers": int(_number(cells[1])), "lifted_s": _number(cells[2])})
+    m = re.search(r"Whole command line, n = (\d+) .*?\*\*([0-9.]+) s\*\* — `([^`]+)`", text)
+    if m:
+        rows.append({"kind": "cli", "n": int(m.group(1)), "wall_s": float(m.group(2)),
+                     "command": m.group(3)})
+    for cells in _table(text, "Lifted vs the WFOMC peer"):
+        if len(cells) < 7 or _number(cells[1]) is None:
+            continue
+        peer_s = _number(cells[3])
+        row = {"kind": "peer", "model": cells[0], "n": int(_number(cells[1])),
+               "lifted_s": _number(cells[2]), "peer_s": peer_s}
+        if peer_s is None:
+            row["note"] = cells[6]
+        else:
+            row["ratio"], row["rel_diff"] = _number(cells[4]), _number(cells[6])
+        rows.append(row)
+    return rows
 
 
 def _secs(out):
@@ -173,17 +239,24 @@ def render(samplers_, smokers, lifted, *, commit, sizes) -> str:
         lines.append(f"| {names[r['task']]} | {r['n']} people | {state} | "
                      f"{_ratio(mine, r['peers'].get('pracmln'))} | "
                      f"{_ratio(mine, r['peers'].get('problog'))} | — |")
-    for r in lifted:  # benchmarks/lifted.py peer_rows: ln Z by lifted vs the WFOMC counter
+    for r in lifted:  # lifted_rows: lifted alone against n, and ln Z against the WFOMC peer
         if "skipped" in r:
             lines.append(f"| lifted: ln Z | — | — | — | — | skipped: {r['skipped']} |")
-            continue
-        if r.get("ratio") is None:
-            peer = r.get("note", "no answer")
+        elif r.get("kind") == "scaling":
+            lines.append(f"| lifted: marginals, classic smokers | {r['n']:,} people | "
+                         f"{r['lifted_s']:.3f} s ({r['answers']:,} answers) | — | — | — |")
+        elif r.get("kind") == "cli":
+            lines.append(f"| lifted: whole command line | {r['n']:,} people | "
+                         f"{r['wall_s']:.2f} s (`{r['command']}`) | — | — | — |")
+        elif r.get("ratio") is None:
+            lines.append(f"| lifted: ln Z, {r['model']} | {r['n']} people | "
+                         f"{r['lifted_s']:.4f} s | — | — | {r.get('note', 'no answer')} |")
         else:
             ratio = r["ratio"]
-            peer = (f"{ratio:.1f}×" if ratio >= 1 else f"{ratio:.2f}×") + \
-                f" (ln Z rel. diff {r['rel_diff']:.0e})"
-        lines.append(f"| lifted: ln Z, {r['model']} | {r['n']} people | ok | — | — | {peer} |")
+            peer = (f"{ratio:.0f}×" if ratio >= 10 else f"{ratio:.1f}×" if ratio >= 1 else
+                    f"{ratio:.2f}×") + f" (ln Z rel. diff {r['rel_diff']:.0e})"
+            lines.append(f"| lifted: ln Z, {r['model']} | {r['n']} people | "
+                         f"{r['lifted_s']:.4f} s | — | — | {peer} |")
     lines += [
         "",
         "Tasks: ground = parse + ground (`mlnplan.ground` vs pracmln `materialize` + `ground`); "
@@ -192,9 +265,15 @@ def render(samplers_, smokers, lifted, *, commit, sizes) -> str:
         "2's exact inference on the ProbLog smokers (stress/influences/cancer, same people, "
         "friends and Smokes evidence; a different model, so only the times compare). A peer "
         "that gave no answer within the limit is not run at larger sizes. pracmln is run up to "
-        f"{PRACMLN_MAX['ground']} people for grounding and {PRACMLN_MAX['map']} for MAP.",
+        f"{PRACMLN_MAX['ground']} people for grounding and {PRACMLN_MAX['map']} for MAP. "
+        "Lifted rows (`benchmarks/lifted.py`, read from its `lifted.md`: `make bench` writes "
+        "it just before this summary; `--lifted-only` takes whatever it holds): `method=\"lifted\"` alone on the classic smokers "
+        "(`1.5 Smokes(x) => Cancer(x)`, `1.1 Friends(x,y) => (Smokes(x) <=> Smokes(y))`, every "
+        "`Smokes` and `Cancer` marginal and `Friends(P0,P1)`, best of 3; no peer counts this "
+        "model), and ln Z of two FO² smokers models against the published WFOMC counter "
+        "(`yuanhong-wang/WFOMC`, `fastv2`; ratio = its seconds / lifted's, one peer run).",
         "",
-        "Reproduce: `make peer-setup` and `bash benchmarks/peers/setup_problog.sh` once, then "
+        "Reproduce: `make peer-setup` and `bash benchmarks/peers/setup_wfomc.sh` once, then "
         f"`make bench` (or `.venv/bin/python benchmarks/summary.py --sizes "
         f"{','.join(map(str, sizes))}`).",
         "",
@@ -249,7 +328,7 @@ def bench(results_dir: Path, *, sizes=SIZES, seeds=range(3), limit=120.0, log=pr
 
     marginal = "gibbs" if "gibbs" in MARGINAL_METHODS else "mcsat"
     smokers, commit = smokers_rows(pp, sizes, limit=limit, log=log, marginal_method=marginal)
-    lifted = lifted_rows(_load("lifted"), log)
+    lifted = lifted_rows(_load("lifted"), log, results_dir=results_dir)
     out = results_dir / "summary.md"
     out.write_text(render(srows, smokers, lifted, commit=commit, sizes=sizes), encoding="utf-8")
     plot(smokers, results_dir / "summary.png")
@@ -268,15 +347,16 @@ def main(argv=None) -> int:
     ap.add_argument("--limit", type=float, default=120.0, help="seconds per run")
     ap.add_argument("--out", type=Path, default=HERE / "results")
     ap.add_argument("--lifted-only", action="store_true",
-                    help="measure only the lifted rows again and rewrite the summary from "
-                         "summary.json (the other rows as measured before)")
+                    help="take the lifted rows again (from OUT/lifted.md, else measured) and "
+                         "rewrite the summary from summary.json (the other rows as before)")
     args = ap.parse_args(argv)
     sizes = tuple(int(s) for s in args.sizes.split(",") if s.strip())
     if args.lifted_only:
         import json
 
         data = json.loads((args.out / "summary.json").read_text())
-        data["lifted"] = lifted_rows(_load("lifted"), lambda m: print(m, file=sys.stderr))
+        data["lifted"] = lifted_rows(_load("lifted"), lambda m: print(m, file=sys.stderr),
+                                     results_dir=args.out)
         (args.out / "summary.json").write_text(json.dumps(data, indent=1, default=str))
         out = args.out / "summary.md"
         out.write_text(render(data["samplers"], data["smokers"], data["lifted"],
