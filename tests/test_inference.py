@@ -491,6 +491,26 @@ def test_samplers_flag_a_run_that_did_not_mix(method, caplog):
     assert ok.diagnostics["chains"] == 16 and ok.diagnostics["samples"] == 250
 
 
+def test_split_rhat_of_chains_that_agree_on_a_tiny_probability_is_one():
+    # benchmarks/samplers.py, MC-SAT on smokers with 100 people: P(Smokes(P56)) about 5e-7, its
+    # Rao-Blackwellised values varied by less than 1e-6 within every chain and the chains'
+    # means differed by up to ~5e-7; the absolute variance test called that "different constant
+    # values" (split-R-hat inf, mixed False) for a spread no answer can show
+    from mlnplan.inference.sampling import split_rhat
+
+    n = np.array([125, 125])
+    rng = np.random.default_rng(0)
+    means = 5e-7 + 6e-7 * rng.random((16, 2, 1))                   # per chain and half
+    values = means[..., None] + 1e-8 * rng.standard_normal((16, 2, 1, 125))
+    sums, squares = values.sum(axis=-1), (values ** 2).sum(axis=-1)
+    assert split_rhat(sums, squares, n) == pytest.approx([1.0])
+    # chains at constant values that differ visibly are still infinite (did not mix)
+    stuck = np.repeat(np.array([0.2, 0.2, 0.3, 0.3])[:, None, None], 2, axis=1) * 125
+    assert split_rhat(stuck, stuck ** 2 / 125, n).tolist() == [np.inf]
+    # and a chain that moves is judged by the formula, as before
+    assert split_rhat(sums * 1e5, squares * 1e10, n)[0] > 1.1
+
+
 @pytest.mark.parametrize("method", SAMPLERS)
 def test_samplers_mix_a_strong_ferromagnet_by_cluster_moves(method):
     # 3 P(x) <=> P(y) over 6 constants: all-true and all-false outweigh every other world by

@@ -38,6 +38,11 @@ log = logging.getLogger(__name__)
 #: A run whose largest split-R-hat is above this did not mix.
 RHAT_LIMIT = 1.1
 _TINY = 1e-12
+#: Chains whose estimates of a query agree to this (an absolute difference of probabilities)
+#: are never "at different constant values": where the within-chain variance is below
+#: ``_TINY`` (Rao-Blackwellised values near 0 or 1 vary by less than 1e-6), split-R-hat is 1
+#: unless the chains' means differ by more than this.
+RESOLUTION = 1e-6
 
 
 def split_rhat(sums, squares, counts) -> np.ndarray:
@@ -45,7 +50,9 @@ def split_rhat(sums, squares, counts) -> np.ndarray:
 
     ``sums``, ``squares``: (n_chains, 2, n_queries) sums of the values and of their squares over
     the first and the second half of every chain; ``counts``: (2,) samples in each half.
-    ``inf`` where the chains sit at different constant values, 1 where all are equal.
+    ``inf`` where the chains sit at different constant values, 1 where all are equal (to
+    :data:`RESOLUTION`: a probability of 5e-7 in one chain and 7e-7 in another is not a chain
+    that did not mix).
     """
     counts = np.asarray(counts, dtype=float)
     if counts.min() < 2:
@@ -59,7 +66,8 @@ def split_rhat(sums, squares, counts) -> np.ndarray:
     out = np.ones(sums.shape[-1])
     ok = w > _TINY
     out[ok] = np.sqrt(((n - 1) / n * w[ok] + b[ok] / n) / w[ok])
-    out[~ok & (b > _TINY)] = np.inf
+    spread = seq_means.max(axis=0) - seq_means.min(axis=0)
+    out[~ok & (b > _TINY) & (spread > RESOLUTION)] = np.inf
     return out
 
 
@@ -157,4 +165,4 @@ def _convergence(targets, sums, squares, counts, kept) -> dict:
     return out
 
 
-__all__ = ["sample_marginals", "split_rhat", "RHAT_LIMIT"]
+__all__ = ["sample_marginals", "split_rhat", "RHAT_LIMIT", "RESOLUTION"]
