@@ -21,6 +21,7 @@ Three comparisons on the same machine, in one run:
 Run::
 
     .venv/bin/python benchmarks/lifted.py [--out benchmarks/results] [--quick]
+    .venv/bin/python benchmarks/lifted.py --only scaling|cli [--sizes 10000,100000]
 
 ``rows(...)`` returns the measured rows; ``bench(results_dir)`` (``make bench``) writes
 ``lifted.md``. Without ``.venv-wfomc`` the peer rows say so and are skipped.
@@ -104,8 +105,16 @@ def lifted_scaling(sizes=(10, 100, 1000, 10_000, 100_000, 1_000_000), repeat=3):
     for n in sizes:
         mln = _with_domain(CLASSIC, n)
         q = ("Smokes", "Cancer", "Friends(P0,P1)")
-        t, r = _best(lambda: query(mln, None, queries=q, method="lifted"), repeat)
-        rows.append({"n": n, "answers": len(r.marginals), "lifted_s": t,
+        cpu = []
+
+        def run():
+            c0 = time.process_time()
+            out = query(mln, None, queries=q, method="lifted")
+            cpu.append(time.process_time() - c0)
+            return out
+
+        t, r = _best(run, repeat)
+        rows.append({"n": n, "answers": len(r.marginals), "lifted_s": t, "lifted_cpu_s": min(cpu),
                      "p_smokes": r["Smokes(P0)"], "p_cancer": r["Cancer(P0)"],
                      "p_friends": r["Friends(P0,P1)"], "log_z": r.diagnostics["log_z"],
                      "count_vectors": r.diagnostics["count_vectors"]})
@@ -194,10 +203,12 @@ def render(sections) -> str:
                    f"{r['lifted_s']:.4f} | {r['ratio']:.0f}x | {r['max_diff']:.1e} | "
                    f"{r['p_smokes']:.5f} | {r['p_cancer']:.5f} |")
     out += ["", "## Lifted vs domain size (Smokes, Cancer: every atom; Friends(P0,P1))", "",
-            "| n | answers | lifted s | count vectors | ln Z | P(Smokes) | P(Cancer) | "
-            "P(Friends(P0,P1)) |", "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "| n | answers | lifted s | CPU s | count vectors | ln Z | P(Smokes) | P(Cancer) | "
+            "P(Friends(P0,P1)) |", "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in sections["scaling"]:
-        out.append(f"| {r['n']} | {r['answers']} | {r['lifted_s']:.4f} | {r['count_vectors']} "
+        cpu = f"{r['lifted_cpu_s']:.4f}" if "lifted_cpu_s" in r else ""
+        out.append(f"| {r['n']} | {r['answers']} | {r['lifted_s']:.4f} | {cpu} | "
+                   f"{r['count_vectors']} "
                    f"| {r['log_z']:.6g} | {r['p_smokes']:.6f} | {r['p_cancer']:.6f} | "
                    f"{r['p_friends']:.6f} |")
     for r in sections["cli"]:
@@ -235,7 +246,20 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=HERE / "results")
     ap.add_argument("--quick", action="store_true", help="small sizes only (a smoke run)")
+    ap.add_argument("--only", choices=("scaling", "cli"), default=None,
+                    help="one section, printed and not written: lifted alone against n, or "
+                         "the whole command line (with --sizes)")
+    ap.add_argument("--sizes", default="10000", help="--only: comma-separated n")
     args = ap.parse_args(argv)
+    if args.only:
+        sizes = tuple(int(n) for n in args.sizes.split(",") if n.strip())
+        sections = {"ground": [], "scaling": [], "cli": [], "peer": [{"skipped": "not run"}]}
+        if args.only == "scaling":
+            sections["scaling"] = lifted_scaling(sizes=sizes)
+        else:
+            sections["cli"] = [cli_row(n=n) for n in sizes]
+        sys.stdout.write(render(sections))
+        return 0
     text = render(rows(quick=args.quick))
     if args.quick:
         sys.stdout.write(text)

@@ -134,7 +134,8 @@ def lifted_rows(lifted, log, *, results_dir=None):
     out = []
     try:
         out += [{"kind": "scaling", "n": r["n"], "lifted_s": r["lifted_s"],
-                 "answers": r["answers"]} for r in lifted.lifted_scaling(
+                 "lifted_cpu_s": r.get("lifted_cpu_s"), "answers": r["answers"]}
+                for r in lifted.lifted_scaling(
                      sizes=(10_000, 100_000), repeat=3)]
         out += [{"kind": "peer", **r} for r in lifted.peer_rows()]
     except Exception as exc:  # noqa: BLE001 - a missing peer venv must not stop the summary
@@ -142,8 +143,8 @@ def lifted_rows(lifted, log, *, results_dir=None):
     return out
 
 
-def _table(text: str, heading: str) -> list[list[str]]:
-    """The cells of the Markdown table under the ``## heading`` line (header and rule dropped)."""
+def _table(text: str, heading: str) -> list[dict]:
+    """The rows of the Markdown table under the ``## heading`` line, as {column: cell}."""
     lines = text.splitlines()
     start = next((i for i, line in enumerate(lines) if line.startswith("## " + heading)), None)
     if start is None:
@@ -154,12 +155,14 @@ def _table(text: str, heading: str) -> list[list[str]]:
             break
         if line.startswith("|"):
             body.append([c.strip() for c in line.strip().strip("|").split("|")])
-    return body[2:]
+    if len(body) < 2:
+        return []
+    return [dict(zip(body[0], cells)) for cells in body[2:]]
 
 
-def _number(cell: str):
+def _number(cell):
     try:
-        return float(cell.rstrip("x").replace(",", ""))
+        return float(str(cell).rstrip("x").replace(",", ""))
     except ValueError:
         return None
 
@@ -167,24 +170,28 @@ def _number(cell: str):
 def lifted_rows_from_markdown(text: str) -> list[dict]:
     """The rows of :func:`lifted_rows` read back from ``benchmarks/lifted.py``'s ``lifted.md``."""
     rows = []
-    for cells in _table(text, "Lifted vs domain size"):
-        if len(cells) >= 3 and _number(cells[0]) is not None:
-            rows.append({"kind": "scaling", "n": int(_number(cells[0])),
-                         "answers": int(_number(cells[1])), "lifted_s": _number(cells[2])})
+    for r in _table(text, "Lifted vs domain size"):
+        if _number(r.get("n", "")) is not None and _number(r.get("lifted s", "")) is not None:
+            row = {"kind": "scaling", "n": int(_number(r["n"])),
+                   "answers": int(_number(r["answers"])), "lifted_s": _number(r["lifted s"])}
+            if _number(r.get("CPU s", "")) is not None:
+                row["lifted_cpu_s"] = _number(r["CPU s"])
+            rows.append(row)
     m = re.search(r"Whole command line, n = (\d+) .*?\*\*([0-9.]+) s\*\* — `([^`]+)`", text)
     if m:
         rows.append({"kind": "cli", "n": int(m.group(1)), "wall_s": float(m.group(2)),
                      "command": m.group(3)})
-    for cells in _table(text, "Lifted vs the WFOMC peer"):
-        if len(cells) < 7 or _number(cells[1]) is None:
+    for r in _table(text, "Lifted vs the WFOMC peer"):
+        if _number(r.get("n", "")) is None:
             continue
-        peer_s = _number(cells[3])
-        row = {"kind": "peer", "model": cells[0], "n": int(_number(cells[1])),
-               "lifted_s": _number(cells[2]), "peer_s": peer_s}
+        peer_s = _number(r.get("peer s", ""))
+        row = {"kind": "peer", "model": r["model"], "n": int(_number(r["n"])),
+               "lifted_s": _number(r["lifted s"]), "peer_s": peer_s}
         if peer_s is None:
-            row["note"] = cells[6]
+            row["note"] = r.get("relative difference of ln Z", "no answer")
         else:
-            row["ratio"], row["rel_diff"] = _number(cells[4]), _number(cells[6])
+            row["ratio"] = _number(r["peer / lifted"])
+            row["rel_diff"] = _number(r["relative difference of ln Z"])
         rows.append(row)
     return rows
 
@@ -243,8 +250,9 @@ def render(samplers_, smokers, lifted, *, commit, sizes) -> str:
         if "skipped" in r:
             lines.append(f"| lifted: ln Z | — | — | — | — | skipped: {r['skipped']} |")
         elif r.get("kind") == "scaling":
+            cpu = f", CPU {r['lifted_cpu_s']:.3f} s" if r.get("lifted_cpu_s") is not None else ""
             lines.append(f"| lifted: marginals, classic smokers | {r['n']:,} people | "
-                         f"{r['lifted_s']:.3f} s ({r['answers']:,} answers) | — | — | — |")
+                         f"{r['lifted_s']:.3f} s{cpu} ({r['answers']:,} answers) | — | — | — |")
         elif r.get("kind") == "cli":
             lines.append(f"| lifted: whole command line | {r['n']:,} people | "
                          f"{r['wall_s']:.2f} s (`{r['command']}`) | — | — | — |")

@@ -236,3 +236,26 @@ def test_cw_on_a_queried_predicate_exits_2_with_the_reason(capsys):
     err = capsys.readouterr().err
     assert "Smokes is queried and closed" in err and "would be 0" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_query_help_names_every_method_and_the_sampler_defaults(capsys):
+    # --help listed no wcsp and no sampler defaults; the numbers are written in the help text
+    # (importing the inference registry would make --help import numpy), so they are checked
+    # here against the methods' declarations
+    import re
+
+    from mlnplan.inference import METHODS, MODEL_METHODS
+
+    with pytest.raises(SystemExit):
+        main(["query", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    method_help = text[text.index("--method METHOD inference method"):text.index("--json print")]
+    for name in [*METHODS, *MODEL_METHODS]:
+        assert re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", method_help), name
+    for flag, dest in (("--samples", "samples"), ("--burn-in", "burn_in"),
+                       ("--chains", "chains"), ("--thin", "thin")):
+        default = METHODS["gibbs"].resolve({})[dest]
+        assert METHODS["mcsat"].resolve({})[dest] == default
+        flag_help = text[text.index(f"{flag} N samplers"):]
+        flag_help = flag_help[:flag_help.index(")") + 1]
+        assert re.search(rf"default {default}\)", flag_help), (flag, flag_help)

@@ -33,9 +33,9 @@ def register(subparsers) -> None:
     q.add_argument("-q", "--queries", action="append", default=[], metavar="Q[,Q...]",
                    help="comma-separated queries (repeatable); default: every unknown atom")
     q.add_argument("--method", default=None,
-                   help="inference method: exact (default), map (MaxWalkSAT), exact-map, mcsat, "
-                        "gibbs, lifted (exact, on the first-order model); each takes only its "
-                        "own options below")
+                   help="inference method: exact (default), map (MaxWalkSAT), exact-map, wcsp "
+                        "(exact MAP by toulbar2, the wcsp extra), mcsat, gibbs, lifted (exact, "
+                        "on the first-order model); each takes only its own options below")
     q.add_argument("--json", action="store_true", help="print JSON instead of a table")
     _method_arguments(q)
     q.add_argument("--no-context", action="store_true",
@@ -71,12 +71,12 @@ _METHOD_FLAGS = {
                                              "unknown atoms, between 200 and 100000)"),
     "--restarts": ("restarts", "positive", "map: MaxWalkSAT restarts (default 5)"),
     "--noise": ("noise", "probability", "map: probability of a random move (default 0.5)"),
-    "--samples": ("samples", "positive", "samplers: samples kept per chain"),
+    "--samples": ("samples", "positive", "samplers: samples kept per chain (default 250)"),
     "--burn-in": ("burn_in", "non_negative", "samplers: steps discarded at the start of each "
-                                             "chain"),
+                                             "chain (default 100)"),
     "--chains": ("chains", "positive", "samplers: independent chains (their spread is the "
-                                       "convergence diagnostic)"),
-    "--thin": ("thin", "positive", "samplers: keep every N-th step"),
+                                       "convergence diagnostic; default 16)"),
+    "--thin": ("thin", "positive", "samplers: keep every N-th step (default 1)"),
     "--time-limit": ("time_limit", "seconds", "samplers: stop after this many seconds with the "
                                               "samples so far; wcsp: seconds of search per "
                                               "component"),
