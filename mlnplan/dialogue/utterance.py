@@ -34,11 +34,11 @@ KEYWORDS = {
     "how": "how", "why": "why", "do": "do", "does": "do", "did": "do", "can": "can",
     "could": "can", "you": "you", "i": "i", "we": "i", "know": "know", "see": "see",
     "find": "find", "want": "want", "need": "want", "like": "want", "would": "would",
-    "kept": "kept", "stored": "kept", "to": "to",
+    "kept": "kept", "stored": "kept", "to": "to", "keep": "keep", "store": "keep",
 }
 #: Dialogue words that are ordinary words too ("a can of beans"): they keep their categories.
 CONTENT_KEYWORDS = frozenset({"can", "see", "find", "know", "want", "need", "like", "kept",
-                              "stored", "to", "no"})
+                              "stored", "to", "no", "keep", "store"})
 #: Contractions, spelled out before parsing.
 CONTRACTIONS = {
     "isn't": "is not", "aren't": "are not", "wasn't": "was not", "don't": "do not",
