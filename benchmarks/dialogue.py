@@ -30,47 +30,58 @@ SCRIPTS = ("breakfast", "clear_table", "milkshake")
 def _script(name):
     lines = (EX / f"{name}.txt").read_text(encoding="utf-8").splitlines()
     run = next(l for l in lines if l.startswith("# Run:"))
-    world = re.search(r"--world (\S+)", run).group(1)
+    world = re.search(r"--world (\S+)", run)
+    world = world.group(1) if world else None  # the default workspace, as `make repl`
     sheets = re.findall(r"--sheets (\S+)", run)
     return world, sheets, [l for l in lines if l.strip() and not l.startswith("#")]
 
 
-def _dialogue(world, sheets):
+def _dialogue(world, sheets, learned=()):
     from mlnplan.dialogue.manager import Dialogue
     from mlnplan.plans import load_kb, load_world
 
     kb = load_kb([ROOT / s for s in sheets]) if sheets else None
-    return Dialogue(load_world(ROOT / world), kb)
+    return Dialogue(load_world(ROOT / world) if world else None, kb, learned=learned)
 
 
 def rows(repeat: int = 3):
     """``(script, turn, best s, worst s)`` for every turn, and the warm-up seconds."""
     t0 = time.perf_counter()
-    d = _dialogue("examples/plans/breakfast.json", [])
+    d = _dialogue(None, [])
     d.warm_up()
     warm = time.perf_counter() - t0
     out = []
     for name in SCRIPTS:
         world, sheets, lines = _script(name)
         times = [[] for _ in lines]
+        learned = ()
         for _ in range(repeat):
             d = _dialogue(world, sheets)
             for k, line in enumerate(lines):
                 t = time.perf_counter()
                 d.turn(line)
                 times[k].append(time.perf_counter() - t)
+            learned = d.state.learned
         out += [(name, line, min(ts), max(ts)) for line, ts in zip(lines, times)]
+        if name == "breakfast":  # a restart that loads what breakfast.txt taught
+            _, _, again = _script("breakfast_again")
+            ts = []
+            for _ in range(repeat):
+                d = _dialogue(world, sheets, learned)
+                t = time.perf_counter()
+                d.turn(again[0])
+                ts.append(time.perf_counter() - t)
+            out.append(("breakfast_again", again[0] + " (after a restart)", min(ts), max(ts)))
     return out, warm
 
 
 def cold_process() -> float:
-    """Wall seconds of ``mlnplan repl --world ... < breakfast.txt`` in a fresh process."""
-    world, _, _ = _script("breakfast")
+    """Wall seconds of ``mlnplan repl < breakfast.txt`` (as ``make repl``) in a fresh process."""
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, XDG_DATA_HOME=tmp)
         t = time.perf_counter()
         with open(EX / "breakfast.txt", encoding="utf-8") as fh:
-            subprocess.run([sys.executable, "-m", "mlnplan", "repl", "--world", world],
+            subprocess.run([sys.executable, "-m", "mlnplan", "repl"],
                            stdin=fh, stdout=subprocess.DEVNULL, check=True, cwd=ROOT, env=env)
         return time.perf_counter() - t
 

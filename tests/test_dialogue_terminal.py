@@ -74,7 +74,7 @@ def test_terminal_session(tmp_path, _wn):
         term.read_until("rld")                     # the completion is typed in
         time.sleep(1.0)
         term.type("\r")
-        term.read_until("kitchen.json: 17 objects")
+        term.read_until("dialogue_kitchen.json: 20 objects")
         term.read_until("you>")
         term.type("where is the fri")
         term.type("\x03")                          # Ctrl-C: the line is dropped, still here

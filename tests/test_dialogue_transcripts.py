@@ -17,10 +17,10 @@ def _run(name, *options):
 
     script = (EX / f"{name}.txt").read_text(encoding="utf-8").splitlines()
     run_line = next(l for l in script if l.startswith("# Run:"))
-    world = re.search(r"--world (\S+)", run_line).group(1)
+    world = re.search(r"--world (\S+)", run_line)
     sheets = re.findall(r"--sheets (\S+)", run_line)
     kb = load_kb([ROOT / s for s in sheets]) if sheets else None
-    d = Dialogue(load_world(ROOT / world), kb)
+    d = Dialogue(load_world(ROOT / world.group(1)) if world else None, kb)
     return d, [d.turn(line) for line in script if line.strip() and not line.startswith("#")]
 
 
@@ -33,17 +33,38 @@ def _wn(wordnet):
     return wordnet
 
 
+def breakfast_objects(plan, world):
+    """What the breakfast plan uses: ``{"cereal": id, "bowl": id, "fruit": id,
+    "milk": Binding}``, found by the workspace objects' types (not by the plan's words)."""
+    from mlnplan.plans.similarity import default_similarity
+
+    sim = default_similarity()
+    kinds = {"cereal": "grain.n.02", "bowl": "bowl.n.01", "fruit": "edible_fruit.n.01"}
+    out = {}
+    for _, concept, b in _bound(plan):
+        if concept == "milk.n.01":
+            out["milk"] = b
+        elif b.object is not None:
+            t = world.object(b.object).type
+            for name, kind in kinds.items():
+                if sim.is_a(t, kind):
+                    out.setdefault(name, b.object)
+    return out
+
+
 def test_breakfast(_wn):
+    """In the workspace `make repl` starts in: the question, then a plan that uses the
+    workspace's cereal, its bowl and one of its fruits, and milk from the fridge."""
     d, replies = _run("breakfast")
     assert replies[0].kind == "question" and "What do you want for breakfast?" in replies[0].text
     plan = replies[1].plan
     assert replies[1].kind == "learned" and plan.planned
-    objects = {c: b for _, c, b in _bound(plan)}
-    assert objects["cereal.n.03"].object == "cereal"
-    assert objects["edible_fruit.n.01"].object == "apple"
-    milk = objects["milk.n.01"]
+    assert plan.procedures[0].title == "Prepare breakfast."
+    got = breakfast_objects(plan, d.state.world)
+    assert got["cereal"] == "cereal" and got["bowl"] == "bowl"
+    assert got["fruit"] in ("apple", "banana")
+    milk = got["milk"]
     assert milk.object is None and milk.locations[0].object == "fridge"
-    assert all(b.object == "table" for core, c, b in _bound(plan) if c == "table.n.02")
     assert "look in: fridge" in replies[2].text
 
 

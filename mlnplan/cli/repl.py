@@ -24,7 +24,8 @@ def register(subparsers) -> None:
         description="The dialogue: give instructions, state facts, ask questions; when the "
         "robot lacks a procedure it asks, learns the answer and keeps it in LEARNED.sheets.")
     p.add_argument("--world", metavar="WORLD.json",
-                   help="the workspace (default: the built-in kitchen)")
+                   help="the workspace (default: the built-in kitchen with breakfast things, "
+                   "kb/dialogue_kitchen.json)")
     p.add_argument("--kb", metavar="LEARNED.sheets",
                    help="the knowledge file for what the dialogue learns (default: "
                    "$XDG_DATA_HOME/mlnplan/learned.sheets, ~/.local/share/... without it)")

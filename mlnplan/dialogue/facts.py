@@ -88,7 +88,8 @@ def apply_fact(dialogue, state, f):
 
         with recording() as calls:
             dist = locate(thing, new, kb=kb, sim=sim)
-        dialogue.last = Explanation(f"{name} is not in {f.place.phrase.text}", tuple(calls))
+        dialogue.last = Explanation(f"{name} is not in {f.place.phrase.text}", tuple(calls),
+                                    kb)
         return state, Reply(f"OK, {name} is not {f.place.preposition} {f.place.phrase.text}. "
                             + render.location_text(ref.lemma.replace("_", " "), dist, tx),
                             "fact")

@@ -94,10 +94,12 @@ class Request:
 
 @dataclass(frozen=True)
 class Explanation:
-    """What ``:why`` shows: the engine calls (``(Evidence, Run)`` pairs) behind an answer."""
+    """What ``:why`` shows: the engine calls (``(Evidence, Run)`` pairs) behind an answer, and
+    the knowledge base they were made with (to name its sheets and places)."""
 
     subject: str
     calls: tuple = ()
+    kb: object = None
 
 
 @dataclass(frozen=True)
@@ -122,7 +124,8 @@ class Dialogue:
     Parameters
     ----------
     world : mlnplan.plans.World, optional
-        The workspace; default the built-in kitchen (:func:`mlnplan.plans.kitchen_world`).
+        The workspace; default :func:`default_world` (the built-in kitchen with breakfast
+        things in it).
     kb : mlnplan.plans.KnowledgeBase, optional
         Default: the bundled household knowledge (:func:`mlnplan.plans.default_kb`).
     learned : sequence of Sheet
@@ -134,14 +137,13 @@ class Dialogue:
     def __init__(self, world=None, kb=None, *, learned=(), store: str = "(not saved)"):
         from mlnplan.plans.knowledge import default_kb
         from mlnplan.plans.similarity import default_similarity
-        from mlnplan.plans.world import kitchen_world
 
         kb = kb if kb is not None else default_kb()
         learned = tuple(learned)
         self.sim = default_similarity()
         self.tx = self.sim.tx
         self.store = store
-        self.state = State(world if world is not None else kitchen_world(),
+        self.state = State(world if world is not None else default_world(),
                            kb.with_sheets(learned), learned)
         self.last: Explanation | None = None
 
@@ -238,7 +240,7 @@ class Dialogue:
 
         with recording() as calls:
             p = plan(text, state.world, kb=state.kb, sim=self.sim)
-        self.last = Explanation(subject or text, tuple(calls))
+        self.last = Explanation(subject or text, tuple(calls), state.kb)
         return p
 
     def _instruction(self, state: State, text: str, *, answerable: bool = True):
@@ -391,7 +393,7 @@ class Dialogue:
 
         with recording() as calls:
             dist = locate(ref.sense, w, kb=state.kb, sim=self.sim)
-        self.last = Explanation(f"where is {name}", tuple(calls))
+        self.last = Explanation(f"where is {name}", tuple(calls), state.kb)
         return state, Reply(render.location_text(ref.lemma.replace("_", " "), dist, tx),
                             "answer")
 
@@ -405,6 +407,26 @@ class Dialogue:
         from mlnplan.dialogue.commands import run_command
 
         return run_command(self, state, c)
+
+
+#: The dialogue's default workspace, in ``kb/``.
+DEFAULT_WORLD = "dialogue_kitchen.json"
+
+
+def default_world():
+    """The workspace ``mlnplan repl`` starts in: ``kb/dialogue_kitchen.json``.
+
+    It is the built-in kitchen of ``mlnplan plan`` (``kb/kitchen.json``: furniture, appliances,
+    a bowl and a cup) with what a person asking for breakfast expects in a kitchen: cereal in
+    the cupboard, an apple and a banana in the fruit basket. Each object has the sense the
+    knowledge base uses for its name (the sense ``:world add NAME`` gives it: cereal is
+    ``grain.n.02``, the bowl ``bowl.n.01``), so the procedures that need these things find
+    them; the milk is not in view (it is where the storage knowledge says to look).
+    """
+    from mlnplan.plans.world import load_world
+    from mlnplan.resources import kb_path
+
+    return load_world(kb_path(DEFAULT_WORLD))
 
 
 def _trim(state: State, keep: int) -> State:
@@ -438,4 +460,4 @@ def _unknown(words) -> str:
 
 
 __all__ = ["Dialogue", "Reply", "Request", "State", "Pending", "Explanation", "HELP",
-           "COMMANDS", "words_of_id"]
+           "COMMANDS", "default_world", "words_of_id"]

@@ -47,14 +47,22 @@ def plan_text(plan, tx) -> str:
         origin = f", {best.source}" if best.source else ""
         lines.append(f"Procedure: {best.title!r} (p={_p(best.probability)}{origin}).")
     k = 0
+    previous = None
     for s in plan.steps:
-        k += 1
-        indent = "  " * (s.depth + 1)
         roles = [t for t in (_binding(b, tx) for b in s.bindings) if t]
-        line = f"{indent}{k}. {s.sentence}"
-        if s.executable or roles:
-            line += f"  [{s.core}" + (": " + "; ".join(roles) if roles else "") + "]"
-        lines.append(line)
+        frame = (f"[{s.core}" + (": " + "; ".join(roles) if roles else "") + "]"
+                 if s.executable or roles else "")
+        # one sentence read as two actions ("Slice some fruits and add them.": Cutting, then
+        # Adding) is one step with two frames, not the sentence twice (a step said twice in
+        # a row, with the same action, stays two steps)
+        if previous is not None and previous[:2] == (s.sentence, s.depth) and previous[2] != s.core:
+            if frame:
+                lines[-1] += (" " if lines[-1].endswith("]") else "  ") + frame
+            continue
+        previous = (s.sentence, s.depth, s.core)
+        k += 1
+        line = f"{'  ' * (s.depth + 1)}{k}. {s.sentence}"
+        lines.append(line + (f"  {frame}" if frame else ""))
     missing = {b.concept: b for b in plan.missing() if not b.product}
     if missing:
         lines.append("Not in view: " + "; ".join(
@@ -122,7 +130,8 @@ def why_text(explanation, mln, *, atoms: int = 6, formulas: int = 4) -> str:
     formulas (with weights), the strongest evidence atoms and the query marginals."""
     if explanation is None or not explanation.calls:
         return "Nothing to explain yet: ask me something or give me an instruction first."
-    lines = [f"Behind {explanation.subject!r}: {len(explanation.calls)} inference calls on "
+    n = len(explanation.calls)
+    lines = [f"Behind {explanation.subject!r}: {n} inference call{'s' if n != 1 else ''} on "
              "the plan model (exact inference, mlnplan.infer)."]
     for n, (evidence, run) in enumerate(explanation.calls, start=1):
         queries = set(evidence.queries)
@@ -146,4 +155,33 @@ def why_text(explanation, mln, *, atoms: int = 6, formulas: int = 4) -> str:
                       key=lambda av: (-av[1], str(av[0])))[:atoms]
         if marg:
             lines.append("   probabilities: " + ", ".join(f"P({a}) = {v:.3f}" for a, v in marg))
+            legend = _legend(marg, explanation.kb)
+            if legend:
+                lines.append("   where " + ", ".join(legend))
     return "\n".join(lines)
+
+
+def _legend(marginals, kb) -> list[str]:
+    """What the constants of the shown marginals stand for: ``h12`` is sheet 12 of the
+    knowledge base (part B, :func:`mlnplan.plans.evidence.sheet_evidence`), ``p3`` storage
+    place 3 (part D, ``kb.places``)."""
+    import re
+
+    if kb is None:
+        return []
+    out = []
+    for atom, _ in marginals:
+        for arg in atom.args:
+            m = re.fullmatch(r"([hp])(\d+)", str(arg))
+            if m is None:
+                continue
+            k = int(m.group(2))
+            if m.group(1) == "h" and atom.predicate == "achieved_by" and k < len(kb.sheets):
+                text = f"{arg} = {kb.sheets[k].title!r}"
+            elif m.group(1) == "p" and atom.predicate == "located_in" and k < len(kb.places):
+                text = f"{arg} = {kb.places[k]}"
+            else:
+                continue
+            if text not in out:
+                out.append(text)
+    return out
