@@ -3,8 +3,8 @@
 Each transcript of ``examples/dialogue/`` is replayed in-process on a fresh
 :class:`~mlnplan.dialogue.manager.Dialogue` after its warm-up (what ``mlnplan repl`` does in a
 background thread while the first line is typed), ``--repeat`` times; a turn's figure is its
-best (and worst) wall time over the repetitions. The warm-up itself and a whole cold
-``mlnplan repl < breakfast.txt`` process are timed too. The machine's load average is written
+best (and worst) wall time over the repetitions. The warm-up itself, and the turns of a fresh
+``mlnplan repl`` process fed breakfast.txt at once or with a person's pauses, are timed too. The machine's load average is written
 beside the figures: on a shared 2-core machine they vary with it.
 
 Run:  .venv/bin/python benchmarks/dialogue.py [--repeat 3] [--out benchmarks/results]
@@ -75,21 +75,37 @@ def rows(repeat: int = 3):
     return out, warm
 
 
-def cold_process() -> float:
-    """Wall seconds of ``mlnplan repl < breakfast.txt`` (as ``make repl``) in a fresh process."""
+def cold_session(pause: float) -> list[float]:
+    """A fresh ``mlnplan repl`` process with no options (as ``make repl``), fed the lines of
+    breakfast.txt one at a time: ``pause`` seconds after the start and after each answer (a
+    person reading and typing; 0 for a script), then the line. Returns, per line, the wall
+    seconds from writing it to the first line of the answer."""
+    _, _, lines = _script("breakfast")
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, XDG_DATA_HOME=tmp)
-        t = time.perf_counter()
-        with open(EX / "breakfast.txt", encoding="utf-8") as fh:
-            subprocess.run([sys.executable, "-m", "mlnplan", "repl"],
-                           stdin=fh, stdout=subprocess.DEVNULL, check=True, cwd=ROOT, env=env)
-        return time.perf_counter() - t
+        proc = subprocess.Popen([sys.executable, "-m", "mlnplan", "repl"], stdin=subprocess.PIPE,
+                                stdout=subprocess.PIPE, text=True, cwd=ROOT, env=env, bufsize=1)
+        out = []
+        for line in lines:
+            time.sleep(pause)
+            t = time.perf_counter()
+            proc.stdin.write(line + "\n")
+            proc.stdin.flush()
+            for got in proc.stdout:
+                if got.startswith("robot:"):
+                    out.append(time.perf_counter() - t)
+                    break
+        proc.stdin.close()
+        proc.stdout.read()
+        if proc.wait() != 0:
+            raise SystemExit(f"mlnplan repl failed with status {proc.returncode}")
+        return out
 
 
 def bench(results_dir: Path, *, repeat: int = 3) -> Path:
     load0 = os.getloadavg()[0]
     table, warm = rows(repeat)
-    cold = cold_process()
+    sessions = {pause: cold_session(pause) for pause in (0.0, 5.0)}
     load1 = os.getloadavg()[0]
     lines = ["# Dialogue turn latency", "",
              f"`benchmarks/dialogue.py --repeat {repeat}`, in-process, after the warm-up; "
@@ -100,12 +116,22 @@ def bench(results_dir: Path, *, repeat: int = 3) -> Path:
         shown = line if len(line) < 60 else line[:57] + "..."
         lines.append(f"| {name} | {shown} | {best:.3f} | {worst:.3f} |")
     slowest = max(t[3] for t in table)
-    lines += ["", f"Slowest turn (worst of {repeat}): {slowest:.3f} s; the 2 s target "
-              f"{'is met' if slowest < 2 else 'is NOT met'} for every turn.",
-              f"Warm-up (WordNet index, grammars, plan model; done while the first line is "
-              f"typed): {warm:.2f} s.",
-              f"A whole cold `mlnplan repl < examples/dialogue/breakfast.txt` process: "
-              f"{cold:.2f} s wall.", ""]
+    lines += ["", f"Slowest turn after the warm-up (worst of {repeat}): {slowest:.3f} s; the "
+              f"2 s target {'is met' if slowest < 2 else 'is NOT met'} for every turn once the "
+              "warm-up is done.",
+              f"Warm-up (WordNet index, grammars, plan model, the sheets' parses for role "
+              f"labelling; run in steps between turns while lines are typed): {warm:.2f} s.",
+              "", "A fresh `mlnplan repl` process with no options (the default workspace, as "
+              "`make repl`), fed the lines of breakfast.txt one at a time; seconds from a line "
+              "to its answer, with the line sent at once (a script) or 5 s after the start "
+              "and after each answer (a person reading and typing):", "",
+              "| turn | " + " | ".join(f"pause {p:.0f} s" for p in sessions) + " |",
+              "|---|" + "---:|" * len(sessions)]
+    _, _, script = _script("breakfast")
+    for k, line in enumerate(script):
+        lines.append(f"| {line} | " + " | ".join(f"{ts[k]:.3f}" for ts in sessions.values())
+                     + " |")
+    lines += [""]
     results_dir.mkdir(parents=True, exist_ok=True)
     path = results_dir / "dialogue.md"
     path.write_text("\n".join(lines), encoding="utf-8")

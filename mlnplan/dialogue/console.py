@@ -9,7 +9,9 @@ file (:class:`~mlnplan.dialogue.store.KnowledgeStore`) right after the turn that
 save that failed or was interrupted is tried again after the next turn and at the end.
 
 The model and WordNet are loaded by a background thread while the first line is typed, so the
-first answer does not pay for them.
+first answer does not pay for them; the thread works in small steps
+(:meth:`~mlnplan.dialogue.manager.Dialogue.warm_up_steps`) under the same lock as the turns, so
+a turn never runs beside it and waits at most for the step under way.
 """
 
 from __future__ import annotations
@@ -30,14 +32,20 @@ class Console:
         self.out = out or sys.stdout
         self.err = err or sys.stderr
         self.saved = dialogue.state.learned
+        self._lock = threading.Lock()      # a turn or one warm-up step at a time
+        self._stop = threading.Event()
         self._warm = threading.Thread(target=self._warm_up, daemon=True)
         self._warm_error: BaseException | None = None
 
     # -- plumbing --------------------------------------------------------------------------
     def _warm_up(self) -> None:
+        steps, done = self.dialogue.warm_up_steps(), object()
         try:
-            self.dialogue.warm_up()
-        except BaseException as exc:  # noqa: BLE001 - reported on the first turn
+            while not self._stop.is_set():
+                with self._lock:
+                    if next(steps, done) is done:
+                        return
+        except BaseException as exc:  # noqa: BLE001 - a turn that needs it meets it again
             self._warm_error = exc
 
     def say(self, text: str) -> None:
@@ -95,9 +103,8 @@ class Console:
 
     def handle(self, line: str) -> bool:
         """One turn; False when the session should end."""
-        if self._warm.is_alive():
-            self._warm.join()
-        reply = self.dialogue.turn(line)
+        with self._lock:
+            reply = self.dialogue.turn(line)
         self.say(reply.text)
         self._save()
         return self._request(reply)
@@ -112,6 +119,7 @@ class Console:
             else:
                 self._run_lines(lines if lines is not None else sys.stdin)
         finally:
+            self._stop.set()
             if self._warm.is_alive():
                 self._warm.join()
             self._save()

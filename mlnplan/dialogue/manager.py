@@ -167,12 +167,25 @@ class Dialogue:
         return Reply(render.world_text(world, self.tx), "command")
 
     def warm_up(self) -> None:
-        """Load what the first answer needs (WordNet's index, the grammars, the plan model),
-        without changing the state."""
+        """Load what the answers need, without changing the state (:meth:`warm_up_steps`)."""
+        for _ in self.warm_up_steps():
+            pass
+
+    def warm_up_steps(self):
+        """The warm-up in small pieces, a generator: WordNet's index and the grammars, the
+        plan model, then the sheets' parses that role labelling counts when an answer is
+        learned (one sheet a step; about 7 s in all on this machine, else paid by the first
+        learned answer). The front end runs the steps between turns, one at a time."""
         from mlnplan.plans.planner import plan
+        from mlnplan.plans.roles import _sheet_relations  # per sheet; role_relations' cache
 
         read_utterance("where is the cup?")
+        yield
         plan("Put the cup on the table.", self.state.world, kb=self.state.kb, sim=self.sim)
+        yield
+        for sheet in self.state.kb.sheets:
+            _sheet_relations(sheet, self.sim)
+            yield
 
     def names(self) -> tuple[str, ...]:
         """Object ids of the workspace and the commands (for completion)."""
