@@ -204,3 +204,47 @@ def test_importing_the_dialogue_is_cheap():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          cwd=ROOT, timeout=120)
     assert out.returncode == 0 and out.stdout.strip() == "[]", out.stderr
+
+
+def test_a_new_users_first_lines(_wn):
+    """Greetings, "help", "exit", a verb no action core fits, and what is not a thing get a
+    reply that says what to do, and open no question that could not be learned from."""
+    d = _dialogue()
+    assert d.turn("hello").text.startswith("Hello.")
+    assert ":why" in d.turn("help").text                     # the :help text
+    r = d.turn("exit")
+    assert r.request is None and ":quit" in r.text and "Ctrl-D" in r.text
+    r = d.turn("thanks")
+    assert r.kind == "not_understood" and "not a thing" in r.text
+    r = d.turn("frolic")                                      # a verb, but no action core
+    assert r.kind == "not_understood" and "action" in r.text
+    assert d.state.pending is None
+
+
+def test_undo_reopens_the_question_and_the_task_is_no_answer(_wn):
+    d = _dialogue()
+    d.turn("prepare breakfast")
+    d.turn("I want cereal and a fruit")
+    r = d.turn(":undo")
+    assert "open again: What do you want for breakfast?" in r.text and d.state.pending
+    r = d.turn("prepare breakfast")                            # the task, not an answer
+    assert r.kind == "question" and d.state.learned == ()
+    assert "I no longer wait" in d.turn(":undo").text and d.state.pending is None
+
+
+def test_why_names_the_sheets_and_places(_wn):
+    d = _dialogue()
+    d.turn("prepare cereals")
+    why = d.turn(":why").text
+    assert "'Prepare cereals.'" in why.split("B: the procedure", 1)[1]
+    d.turn("where is the milk?")
+    assert "p0 = " in d.turn(":why").text
+
+
+def test_one_sentence_two_frames_is_one_step(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    d = Dialogue()                                          # make repl's workspace
+    text = d.turn("prepare cereal").text
+    [line] = [l for l in text.splitlines() if "Slice some fruits and add them." in l]
+    assert "[Cutting:" in line and "[Adding:" in line

@@ -60,7 +60,7 @@ class Console:
         try:
             self.store.save(learned)
         except OSError as exc:
-            self.say(f"(could not write {self.store.path}: {exc}; I will try again)")
+            self.say(f"(could not write {self.store.path}: {_reason(exc)}; I will try again)")
             return
         self.saved = learned
 
@@ -79,8 +79,11 @@ class Console:
             try:
                 world = load_world(req.path)
                 check_types(world, self.dialogue.tx)
-            except (MLNError, OSError) as exc:
+            except MLNError as exc:
                 self.say(f"I could not load that workspace: {exc}")
+                return True
+            except OSError as exc:
+                self.say(f"I could not load that workspace: {req.path}: {_reason(exc)}")
                 return True
             self.say(self.dialogue.use_world(world).text)
         elif req.action == "save":
@@ -98,7 +101,7 @@ class Console:
                         self.dialogue.state.world.to_json(), indent=1) + "\n")
                     self.say(f"Saved the workspace to {req.path}.")
                 except OSError as exc:
-                    self.say(f"I could not write {req.path}: {exc}")
+                    self.say(f"I could not write {req.path}: {_reason(exc)}")
         return True
 
     def handle(self, line: str) -> bool:
@@ -175,3 +178,8 @@ class Console:
                     return
             except KeyboardInterrupt:
                 self.say("(cancelled)")
+
+
+def _reason(exc: OSError) -> str:
+    """What went wrong, without the temporary file's name an atomic write failed on."""
+    return exc.strerror or str(exc)

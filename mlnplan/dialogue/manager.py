@@ -28,6 +28,7 @@ Example
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 
 from mlnplan.dialogue import render
@@ -42,6 +43,13 @@ UNDO_DEPTH = 100
 MEAL = "meal.n.01"
 
 COMMANDS = ("world", "kb", "why", "undo", "save", "help", "quit")
+#: Lines said without the colon that mean a command: "help" is :help (not a task "help"),
+#: "quit" and the like get how to leave (a piped script must not end by a word).
+HELP_WORDS = frozenset({"help", "help me", "?", "help?", "what now?"})
+LEAVE_WORDS = frozenset({"quit", "exit", "bye", "goodbye", "bye bye", "stop"})
+#: WordNet senses that tell a bare noun is about things (bring, make) or a greeting.
+PHYSICAL = "physical_entity.n.01"
+GREETING = "greeting.n.01"
 HELP = """\
 Tell me what to do ("clear the table", "make a strawberry milkshake"), tell me facts ("the box
 on the left is empty", "the milk is not in the fridge", "there is no glass", "the jam is kept
@@ -153,7 +161,14 @@ class Dialogue:
         when the whole turn succeeded (an interrupted turn leaves it as it was)."""
         from mlnplan.errors import MLNError
 
-        u = read_utterance(text)
+        said = " ".join(str(text).lower().split()).rstrip(".!")
+        if said in HELP_WORDS:
+            u = Command("help")
+        elif said in LEAVE_WORDS:
+            return Reply("To leave, type :quit or press Ctrl-D (what I learned is kept in "
+                         f"{self.store}).", "help")
+        else:
+            u = read_utterance(text)
         try:
             state, reply = self._dispatch(self.state, u)
         except MLNError as exc:
@@ -214,9 +229,12 @@ class Dialogue:
             what.append("what I learned")
         if prev.world != state.world:
             what.append("the workspace")
-        if prev.pending != state.pending:
-            what.append("my question")
-        return prev, Reply(f"Undone ({', '.join(what) or 'the last change'}).", "command")
+        text = f"Undone ({', '.join(what) or 'my question'})."
+        if prev.pending is not None and prev.pending != state.pending:
+            text += f" My question is open again: {prev.pending.question}"
+        elif prev.pending is None and state.pending is not None:
+            text += " I no longer wait for an answer."
+        return prev, Reply(text, "command")
 
     # -- dispatch --------------------------------------------------------------------------
     def _dispatch(self, state: State, u):
@@ -278,6 +296,17 @@ class Dialogue:
         if p.planned:
             return state, Reply(f"I would {_lower(text)} like this.\n"
                                 + render.plan_text(p, self.tx), "plan", plan=p)
+        from mlnplan.plans.evidence import UNKNOWN_CORE
+
+        if p.status == "unknown_task" and (p.task is None or p.task.core == UNKNOWN_CORE):
+            # no action core fits the verb: a sheet for it could not be learned (its title
+            # needs a frame), so asking "How do I ...?" would lead nowhere
+            verb = p.task.verb.rsplit("-", 1)[0] if p.task and p.task.verb else text.split()[0]
+            return state, Reply(
+                f"I don't know {verb!r} as an action: none of my action cores fits it, so I "
+                "could not learn it either. Ask 'what can you do?' for the tasks I know; for a "
+                "new task with a verb I know ('make tea', 'prepare lunch') I ask how.",
+                "not_understood", plan=p)
         if p.status == "unknown_task":
             pending = self._question_for(p, text)
             best = p.procedures[0] if p.procedures else None
@@ -287,6 +316,11 @@ class Dialogue:
                     Reply(f"I don't know how to {_lower(text)}{why}. {pending.question}",
                           "question", plan=p))
         note = p.notes[0] if p.notes else "no action I know"
+        note = re.sub(r"^<string>:\d+:\d+: ", "", note)
+        first = text.split()[0].strip(",.!?") if text.split() else ""
+        if first and any(self.sim.is_a(s.name, GREETING) for s in self.tx.senses(first, pos="n")):
+            return state, Reply("Hello. Tell me what to do ('prepare breakfast', 'clear the "
+                                "table'), ask 'what can you do?', or type :help.", "help")
         return state, Reply(f"I did not understand {text!r} as an instruction ({note}). "
                             "Try e.g. 'clear the table', or :help.", "not_understood", plan=p)
 
@@ -307,6 +341,18 @@ class Dialogue:
                                 "not_understood")
         if state.pending is None:
             items = " and ".join(i.text for i in u.items)
+            hint = ("Tell me what to do ('prepare breakfast', 'clear the table'), ask 'what "
+                    "can you do?', or type :help.")
+            words = [w for i in u.items for w in (i.head,) + i.modifiers]
+            senses = [s.name for w in words for s in self.tx.senses(w.replace(" ", "_"), pos="n")]
+            if any(self.sim.is_a(s, GREETING) for s in senses):
+                return state, Reply(f"Hello. {hint}", "help")
+            heads = [s.name for i in u.items
+                     for s in self.tx.senses(i.head.replace(" ", "_"), pos="n")]
+            if heads and not any(self.sim.is_a(s, PHYSICAL) for s in heads):
+                gloss = self.tx.sense(heads[0]).definition
+                return state, Reply(f"{items!r} is not a thing I can bring or make (WordNet: "
+                                    f"{gloss}). {hint}", "not_understood")
             return state, Reply(f"What should I do with {items}? Tell me as an instruction, "
                                 f"e.g. 'bring {u.items[0].text}'.", "not_understood")
         verb = state.pending.verb[:1].upper() + state.pending.verb[1:]
@@ -318,10 +364,14 @@ class Dialogue:
 
         pending = state.pending
         title = _title(pending.task)
+        if [_title(s) for s in sentences] == [title]:  # the task again, not how to do it
+            return state, Reply(f"That is what I am asking about. {pending.question} "
+                                "(:undo withdraws my question.)", "question")
         try:
             sheet = annotate_sheet(title, sentences, kb=state.kb, sim=self.sim)
         except SheetFormatError as exc:
-            return state, Reply(f"I could not learn that: {exc}", "not_understood")
+            why = str(exc).removeprefix("<string>: ")
+            return state, Reply(f"I could not learn that: {why}", "not_understood")
         framed = [s for s in sheet.steps if s.frames]
         if not framed:
             return state, Reply("I found no action I know in that answer "
@@ -462,8 +512,6 @@ def _title(text: str) -> str:
 
 
 def _sentences(text: str) -> list[str]:
-    import re
-
     return [s.strip() for s in re.split(r"(?<=[.;!?])\s+|;", text) if s.strip(" .;!?")]
 
 
