@@ -423,8 +423,10 @@ class Dialogue:
         if q.kind == "why":
             return state, Reply(self.why(), "answer")
         if q.kind == "abilities":
-            return state, Reply(render.kb_text(state.kb, state.learned, self.store, "tasks"),
-                                "answer")
+            return state, Reply(render.kb_text(state.kb, state.learned, self.store, "tasks")
+                                + "\nFor a task I don't know I ask how to do it (for a meal: "
+                                "what you want), and I keep the answer. I also answer where "
+                                "things are, and take facts about the workspace.", "answer")
         if q.kind == "see":
             return state, Reply(render.world_text(w, tx), "answer")
         if q.kind in ("how", "can"):
