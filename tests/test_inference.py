@@ -475,20 +475,44 @@ def test_samplers_soft_evidence_and_formula_queries(method):
 @pytest.mark.parametrize("method", SAMPLERS)
 def test_samplers_flag_a_run_that_did_not_mix(method, caplog):
     # an attractive coupling that no move here can cross: P(x) ^ P(y) and !P(x) ^ !P(y), weight
-    # 3 each, over 6 constants; every chain freezes in all-true or all-false (exact: 0.5 each)
-    # and cluster moves cannot help (flipping a cluster makes its selected rows false)
+    # 3 each, over 6 constants, with a field on P(A); every chain freezes in all-true or
+    # all-false (exact: P(A) about 0.62), cluster moves cannot help (flipping a cluster makes its
+    # selected rows false) and the field breaks the flip symmetry the component flip needs
     import logging
 
     from mlnplan.api import parse_mln
 
     caplog.set_level(logging.INFO, logger="mlnplan.inference.sampling")
-    mln = parse_mln("t = {A, B, C, D, E, F}\nP(t)\n3 P(x) ^ P(y)\n3 !P(x) ^ !P(y)\n")
+    mln = parse_mln("t = {A, B, C, D, E, F}\nP(t)\n3 P(x) ^ P(y)\n3 !P(x) ^ !P(y)\n0.5 P(A)\n")
     r = query(mln, None, queries=("P",), method=method, seed=0)
     assert r.diagnostics["mixed"] is False and r.diagnostics["max_spread"] > 0.5
+    assert "component_flips" not in r.diagnostics
     assert "did not mix" in caplog.text
     ok = query(smokers(), smokers_db(), queries=("Smokes", "Friends"), method=method, seed=0)
     assert ok.diagnostics["mixed"] is True and ok.diagnostics["max_rhat"] < 1.1
     assert ok.diagnostics["chains"] == 16 and ok.diagnostics["samples"] == 250
+
+
+@pytest.mark.parametrize("method", SAMPLERS)
+def test_samplers_mix_a_flip_symmetric_coupling_by_component_flips(method):
+    # the same coupling without the field: the model is unchanged when every P atom is negated
+    # (each formula becomes the other), so a Metropolis flip of the whole component is always
+    # accepted; before it, both samplers froze (mixed: False, spread 1, answers 0 or 1 per
+    # chain). Oracle: exact inference, for the atoms and for a formula query (P(A) ^ P(B) is
+    # about 1/2, not the 1/4 of independent atoms)
+    from mlnplan.api import parse_mln
+
+    mln = parse_mln("t = {A, B, C, D, E, F}\nP(t)\n3 P(x) ^ P(y)\n3 !P(x) ^ !P(y)\n")
+    queries = ("P", "P(A) ^ P(B)")
+    exact = query(mln, None, queries=queries)
+    assert exact["P(A) ^ P(B)"] > 0.45
+    for seed in (0, 1):
+        r = query(mln, None, queries=queries, method=method, seed=seed)
+        assert r.diagnostics["mixed"] is True and r.diagnostics["component_flips"] > 1
+        assert max(abs(r.marginals[k] - p) for k, p in exact.marginals.items()) < 0.03, seed
+    # a model without the symmetry does not get the move (its random stream is unchanged)
+    plain = query(smokers(), smokers_db(), queries=("Smokes",), method=method, seed=0)
+    assert "component_flips" not in plain.diagnostics
 
 
 def test_split_rhat_of_chains_that_agree_on_a_tiny_probability_is_one():

@@ -24,11 +24,20 @@ uniform distribution on it. Every selected row's free binary atoms lie in one cl
 clusters are accepted independently. Rows that a flip of all their free atoms leaves unchanged
 (``P(x) <=> P(y)``; ``Friends(x,y) => (Smokes(x) <=> Smokes(y))`` with ``Friends`` known) are
 never the reason for a rejection: a ferromagnet of such rows flips as a whole, as in
-Swendsen–Wang. Couplings that are not symmetric under the flip (``3 P(x) ^ P(y)`` with
-``3 !P(x) ^ !P(y)``) reject most flips, and such a run is flagged as not mixed.
+Swendsen–Wang. Couplings whose rows are not each symmetric under the flip (``3 P(x) ^ P(y)``
+with ``3 !P(x) ^ !P(y)``) reject most of these flips.
 
 The move is made only when the network has a soft row that couples two or more free binary
 atoms symmetrically (:attr:`ClusterMove.useful`); otherwise it could not help and costs a pass.
+
+*Whole-component flips* (:meth:`ClusterMove.flip`) cover the case where the model as a whole
+is symmetric but no single row is: ``3 P(x) ^ P(y)`` with ``3 !P(x) ^ !P(y)`` (each formula is
+the other one negated). A connected component of free binary atoms whose log-weight does not
+change when all of its atoms are negated (checked on probe worlds when the sampler is built)
+is proposed to flip with probability 1/2 and kept by the Metropolis rule (always, when the
+symmetry is exact; a hard row made false rejects it). Components where the test fails, for
+example with a field ``0.5 P(A)`` added, do not get the move; those chains still freeze, and
+the diagnostic flags the run as not mixed (``mixed: False``).
 
 Example
 -------
@@ -136,11 +145,105 @@ class ClusterMove:
         self.offset = chains.offset[self.rows].astype(np.int64)
         self.moves = 0      # calls that could flip something
         self.flipped = 0    # atoms flipped, over all chains
+        self._symmetric_components()
 
-    def _xor(self, flip: np.ndarray) -> np.ndarray:
-        """(n_chains, n_rows_with_free_atoms) code masks of the atoms ``flip`` ((C, n) bool)."""
+    def _xor(self, flip: np.ndarray, which=slice(None)) -> np.ndarray:
+        """(n_chains, n_rows_with_free_atoms) code masks of the atoms ``flip`` ((C, n) bool);
+        ``which``: only those rows (indices into :attr:`rows`)."""
         ext = np.concatenate([flip, np.zeros((flip.shape[0], 1), dtype=bool)], axis=1)
-        return (ext[:, self.slots].astype(np.int32) << self.shifts).sum(axis=2).astype(np.int32)
+        return (ext[:, self.slots[which]].astype(np.int32) << self.shifts[which]).sum(
+            axis=2).astype(np.int32)
+
+    # ------------------------------------------------------------- whole-component flips
+
+    def _symmetric_components(self) -> None:
+        """Find the connected components (through every row, selected or not) of two or more
+        free binary atoms whose log-weight does not change when all their atoms are negated:
+        ``3 P(x) ^ P(y)`` with ``3 !P(x) ^ !P(y)``, which the slice's clusters cannot flip (a
+        selected row ``P(A) ^ P(B)`` is false after the flip). The test evaluates the flip on
+        the chains' start worlds and on a few random worlds drawn from a generator of its own
+        (the chains' random stream is not touched); it only decides whether :meth:`flip` is
+        worth making, never what it does."""
+        c, n = self.chains, self.n
+        self.flip_useful = False
+        self.flip_moves = 0
+        self.component_flips = 0
+        if n < 2 or self.edge_rows.size == 0:   # no row reads two free atoms
+            return
+        lab = components(self.edge_a, self.edge_b, n)
+        sizes = np.bincount(lab, minlength=n)
+        row_lab = lab[self.first_free]
+        probe_rng = np.random.default_rng(0x5EED)
+        worlds = np.concatenate([c.x[:, self.atoms].astype(bool),
+                                 probe_rng.random((4, n)) < 0.5])
+        codes = self._probe_codes(worlds)
+        flip = np.ones_like(worlds)
+        after = codes ^ self._xor(flip)
+        t0, t1 = c.truth[codes + self.offset], c.truth[after + self.offset]
+        hard = c.hard[self.rows]
+        w = np.where(hard, 0.0, c.weight[self.rows])
+        d = np.zeros((worlds.shape[0], n))
+        np.add.at(d.T, row_lab, ((t1 - t0) * w).T)
+        scale = np.zeros(n)
+        np.add.at(scale, row_lab, np.abs(w))
+        changed = np.zeros((worlds.shape[0], n), dtype=bool)
+        np.logical_or.at(changed.T, row_lab, (hard & (t0 != t1)).T)
+        ok = (np.abs(d) <= 1e-9 * np.maximum(scale, 1.0)).all(axis=0) & ~changed.any(axis=0)
+        roots = np.flatnonzero(ok & (sizes >= 2) & (lab == np.arange(n)))
+        if roots.size == 0:
+            return
+        index = np.full(n, -1, dtype=np.int64)
+        index[roots] = np.arange(roots.shape[0])
+        self.flip_atom_k = index[lab]                                  # (n,) component or -1
+        self.flip_which = np.flatnonzero(index[row_lab] >= 0)          # rows of those components
+        self.flip_row_k = index[row_lab[self.flip_which]]
+        self.flip_k = roots.shape[0]
+        self.flip_useful = True
+
+    def _probe_codes(self, worlds: np.ndarray) -> np.ndarray:
+        """Row codes (of :attr:`rows`) in worlds that set the free atoms to ``worlds`` (W, n)
+        and every other atom as in chain 0."""
+        c = self.chains
+        base = c.codes[0, self.rows] & ~self._xor(
+            c.x[:1, self.atoms].astype(bool))[0]                        # free bits cleared
+        return base[None, :] | self._xor(worlds)
+
+    def flip(self) -> int:
+        """A Metropolis move on the model's distribution: every component found by
+        :meth:`_symmetric_components` is proposed to flip (all its atoms negated) with
+        probability 1/2 in every chain and kept with probability ``min(1, exp(delta))``,
+        ``delta`` the change of its log-weight (0 for an exactly symmetric component), unless
+        it makes a hard row false. Components share no row, so they are decided independently.
+        Returns the atoms flipped over all chains."""
+        if not self.flip_useful:
+            return 0
+        c, n, K = self.chains, self.n, self.flip_k
+        C = c.n_chains
+        propose = c.rng.random((C, K)) < 0.5
+        on = self.flip_atom_k >= 0
+        flip = np.zeros((C, n), dtype=bool)
+        flip[:, on] = propose[:, self.flip_atom_k[on]]
+        which = self.flip_which
+        rows = self.rows[which]
+        codes = c.codes[:, rows]
+        xor = self._xor(flip, which)
+        off = self.offset[which]
+        t0, t1 = c.truth[codes + off], c.truth[(codes ^ xor) + off]
+        hard = c.hard[rows]
+        d = np.zeros((C, K))
+        np.add.at(d.T, self.flip_row_k, ((t1 - t0) * np.where(hard, 0.0, c.weight[rows])).T)
+        bad = np.zeros((C, K), dtype=bool)
+        np.logical_or.at(bad.T, self.flip_row_k, (hard & (t1 == 0)).T)
+        accept = propose & ~bad & (c.rng.random((C, K)) < np.exp(np.minimum(d, 0.0)))
+        self.flip_moves += 1
+        if not accept.any():
+            return 0
+        flip[:, on] = accept[:, self.flip_atom_k[on]]
+        c.codes[:, rows] = codes ^ self._xor(flip, which)
+        c.x[:, self.atoms] ^= flip.astype(np.int8)
+        done = int(flip.sum())
+        self.component_flips += done
+        return done
 
     def __call__(self, selected: np.ndarray) -> int:
         c = self.chains
@@ -173,8 +276,13 @@ class ClusterMove:
 
     def diagnostics(self) -> dict:
         """``cluster_flips``: atoms flipped by cluster moves per chain and step."""
-        steps = max(self.moves, 1) * self.chains.n_chains
-        return {"cluster_flips": self.flipped / steps} if self.useful else {}
+        out = {}
+        if self.useful:
+            out["cluster_flips"] = self.flipped / (max(self.moves, 1) * self.chains.n_chains)
+        if self.flip_useful:
+            out["component_flips"] = self.component_flips / (
+                max(self.flip_moves, 1) * self.chains.n_chains)
+        return out
 
 
 def _symmetric_coupling(table, mine, free_index, evidence) -> bool:

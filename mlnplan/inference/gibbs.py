@@ -11,7 +11,9 @@ they hold. Several chains, split-R-hat and the between-chain spread are reported
 ``Result.diagnostics`` (:mod:`mlnplan.inference.sampling`).
 
 Single-variable moves mix slowly where near-deterministic soft formulas chain many atoms
-together (a strong ferromagnet): the diagnostic then says ``mixed: False``.
+together (a strong ferromagnet): cluster moves and whole-component flips
+(:mod:`mlnplan.inference.clusters`) cover the symmetric cases, and where neither applies the
+diagnostic says ``mixed: False``.
 
 Example
 -------
@@ -65,11 +67,14 @@ def _step(chains):
     from mlnplan.inference.clusters import ClusterMove
 
     move = ClusterMove(chains)
-    if not move.useful:
+    if not move.useful and not move.flip_useful:
         return chains.gibbs_sweep
 
     def step(record: bool) -> None:
-        move(chains.select())
+        if move.useful:
+            move(chains.select())
+        if move.flip_useful:
+            move.flip()
         chains.gibbs_sweep(record)
 
     step.diagnostics = move.diagnostics

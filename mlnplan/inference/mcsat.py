@@ -57,6 +57,8 @@ def _step(chains: Chains):
         chains.slice_sweep(selected)
         if move.useful:
             move(selected)
+        if move.flip_useful:
+            move.flip()
         chains.gibbs_sweep(record)
 
     step.diagnostics = move.diagnostics
