@@ -248,3 +248,11 @@ def test_one_sentence_two_frames_is_one_step(_wn):
     text = d.turn("prepare cereal").text
     [line] = [l for l in text.splitlines() if "Slice some fruits and add them." in l]
     assert "[Cutting:" in line and "[Adding:" in line
+
+
+def test_world_calls_objects_by_their_ids_word(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    text = Dialogue().turn(":world").text
+    assert "cereal: cereal [grain.n.02] (in cupboard)" in text   # not "grain"
+    assert "counter: countertop [countertop.n.01]" in text        # the id is no lemma

@@ -90,12 +90,23 @@ def world_text(world, tx) -> str:
         if o.inside:
             extra.append(f"in {o.inside}")
         tail = f" ({'; '.join(extra)})" if extra else ""
-        lines.append(f"  {o.id}: {spoken(o.type, tx)} [{o.type}]{tail}")
+        lines.append(f"  {o.id}: {_called(o, tx)} [{o.type}]{tail}")
     if world.absent:
         lines.append("  known to be absent: " + ", ".join(world.absent))
     for t, p in world.not_at:
         lines.append(f"  {t} is not at {p}")
     return "\n".join(lines)
+
+
+def _called(o, tx) -> str:
+    """What to call a workspace object: its id when that is one of its type's words (the
+    cereal of type grain.n.02 is "cereal", not "grain"), else the type's first word."""
+    try:
+        if o.id.lower() in tx.sense(o.type).lemmas:
+            return o.id.replace("_", " ")
+    except Exception:  # noqa: BLE001 - a name to print must never fail a reply
+        pass
+    return spoken(o.type, tx)
 
 
 def kb_text(kb, learned, store_path, what: str) -> str:
