@@ -237,6 +237,8 @@ def test_why_names_the_sheets_and_places(_wn):
     d.turn("prepare cereals")
     why = d.turn(":why").text
     assert "'Prepare cereals.'" in why.split("B: the procedure", 1)[1]
+    grounding = why.split("C: grounding", 1)[1].split("D: where", 1)[0]
+    assert "x0 = " in grounding and "milk.n.01" in grounding   # what x0, x1 ... stand for
     d.turn("where is the milk?")
     assert "p0 = " in d.turn(":why").text
 

@@ -108,6 +108,7 @@ class Explanation:
     subject: str
     calls: tuple = ()
     kb: object = None
+    symbols: tuple = ()   # (concept, object or None) of the plan's symbols x0, x1, ... in order
 
 
 @dataclass(frozen=True)
@@ -271,7 +272,16 @@ class Dialogue:
 
         with recording() as calls:
             p = plan(text, state.world, kb=state.kb, sim=self.sim)
-        self.last = Explanation(subject or text, tuple(calls), state.kb)
+        # the planner names the things to ground x0, x1, ... in the order the steps need
+        # them (mlnplan.plans.planner._steps); :why checks the order against the marginals
+        symbols = {}
+        for s in p.steps:
+            for b in s.bindings:
+                if not b.abstract:
+                    symbols.setdefault((b.concept, b.properties), b.object)
+        named = [(c + (f"({','.join(props)})" if props else ""), o)
+                 for (c, props), o in symbols.items()]
+        self.last = Explanation(subject or text, tuple(calls), state.kb, tuple(named))
         return p
 
     def _instruction(self, state: State, text: str, *, answerable: bool = True):

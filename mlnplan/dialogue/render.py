@@ -166,10 +166,30 @@ def why_text(explanation, mln, *, atoms: int = 6, formulas: int = 4) -> str:
                       key=lambda av: (-av[1], str(av[0])))[:atoms]
         if marg:
             lines.append("   probabilities: " + ", ".join(f"P({a}) = {v:.3f}" for a, v in marg))
-            legend = _legend(marg, explanation.kb)
+            legend = _legend(marg, explanation.kb) + _symbols(run, explanation.symbols)
             if legend:
                 lines.append("   where " + ", ".join(legend))
     return "\n".join(lines)
+
+
+def _symbols(run, symbols) -> list[str]:
+    """``x0 = grain.n.02, ...`` for a grounding call (part C), when the plan's symbols agree
+    with its marginals (each symbol's most probable object is the one the plan bound); else
+    nothing rather than a wrong legend."""
+    from mlnplan.plans.evidence import UNSEEN
+
+    best: dict[str, tuple[float, str]] = {}
+    for atom, v in run.marginals.items():
+        if atom.predicate == "grounds":
+            x, o = (str(a) for a in atom.args)
+            if (-v, o) < (-best.get(x, (-1.0, ""))[0], best.get(x, (-1.0, ""))[1]):
+                best[x] = (v, o)   # ties to the smaller id, as the planner breaks them
+    if not best or len(best) != len(symbols):
+        return []
+    for k, (concept, obj) in enumerate(symbols):
+        if best.get(f"x{k}", (0.0, None))[1] != (obj if obj is not None else UNSEEN):
+            return []
+    return [f"x{k} = {concept}" for k, (concept, _) in enumerate(symbols)]
 
 
 def _legend(marginals, kb) -> list[str]:
