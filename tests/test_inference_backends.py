@@ -84,11 +84,17 @@ def test_without_numba_the_samplers_run_on_numpy(monkeypatch):
     assert r["P(A)"] == pytest.approx(np.e / (1 + np.e), abs=0.01)
 
 
-def test_components_labels_each_node_with_its_smallest():
+@pytest.mark.parametrize("labeler", ["clusters", "exact"])
+@pytest.mark.parametrize("n", [200, 5000])
+def test_components_labels_each_node_with_its_smallest(labeler, n):
+    # clusters.components (the samplers' cluster moves) and components.connected_labels (exact
+    # inference's split); 150 edges among 5000 nodes takes connected_labels' path for few edges
+    # among many nodes (the nodes with edges renumbered)
+    from mlnplan.inference.components import connected_labels
+
     rng = np.random.default_rng(0)
-    n = 200
     u, v = rng.integers(0, n, 150), rng.integers(0, n, 150)
-    lab = components(u, v, n)
+    lab = components(u, v, n) if labeler == "clusters" else connected_labels(n, u, v)
     # an independent union-find
     parent = list(range(n))
 

@@ -85,9 +85,17 @@ def connected_labels(n: int, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
     >>> connected_labels(6, np.array([0, 4, 2]), np.array([3, 5, 3])).tolist()
     [0, 1, 0, 0, 4, 4]
     """
-    parent = np.arange(n, dtype=np.int64)
     src = np.asarray(src, dtype=np.int64)
     dst = np.asarray(dst, dtype=np.int64)
+    if 0 < 8 * src.size < n:
+        # few edges among many nodes (a query's context inside a large atom space): label the
+        # nodes that have edges, renumbered in order, so the pointer jumps run over those only
+        nodes, inverse = np.unique(np.concatenate([src, dst]), return_inverse=True)
+        inner = connected_labels(nodes.shape[0], inverse[:src.size], inverse[src.size:])
+        out = np.arange(n, dtype=np.int64)
+        out[nodes] = nodes[inner]
+        return out
+    parent = np.arange(n, dtype=np.int64)
     while src.size:
         a, b = parent[src], parent[dst]
         differ = a != b
