@@ -28,6 +28,7 @@ Example
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 
 from mlnplan.dialogue import render
@@ -42,6 +43,13 @@ UNDO_DEPTH = 100
 MEAL = "meal.n.01"
 
 COMMANDS = ("world", "kb", "why", "undo", "save", "help", "quit")
+#: Lines said without the colon that mean a command: "help" is :help (not a task "help"),
+#: "quit" and the like get how to leave (a piped script must not end by a word).
+HELP_WORDS = frozenset({"help", "help me", "?", "help?", "what now?"})
+LEAVE_WORDS = frozenset({"quit", "exit", "bye", "goodbye", "bye bye", "stop"})
+#: WordNet senses that tell a bare noun is about things (bring, make) or a greeting.
+PHYSICAL = "physical_entity.n.01"
+GREETING = "greeting.n.01"
 HELP = """\
 Tell me what to do ("clear the table", "make a strawberry milkshake"), tell me facts ("the box
 on the left is empty", "the milk is not in the fridge", "there is no glass", "the jam is kept
@@ -94,10 +102,13 @@ class Request:
 
 @dataclass(frozen=True)
 class Explanation:
-    """What ``:why`` shows: the engine calls (``(Evidence, Run)`` pairs) behind an answer."""
+    """What ``:why`` shows: the engine calls (``(Evidence, Run)`` pairs) behind an answer, and
+    the knowledge base they were made with (to name its sheets and places)."""
 
     subject: str
     calls: tuple = ()
+    kb: object = None
+    symbols: tuple = ()   # (concept, object or None) of the plan's symbols x0, x1, ... in order
 
 
 @dataclass(frozen=True)
@@ -122,7 +133,8 @@ class Dialogue:
     Parameters
     ----------
     world : mlnplan.plans.World, optional
-        The workspace; default the built-in kitchen (:func:`mlnplan.plans.kitchen_world`).
+        The workspace; default :func:`default_world` (the built-in kitchen with breakfast
+        things in it).
     kb : mlnplan.plans.KnowledgeBase, optional
         Default: the bundled household knowledge (:func:`mlnplan.plans.default_kb`).
     learned : sequence of Sheet
@@ -134,14 +146,13 @@ class Dialogue:
     def __init__(self, world=None, kb=None, *, learned=(), store: str = "(not saved)"):
         from mlnplan.plans.knowledge import default_kb
         from mlnplan.plans.similarity import default_similarity
-        from mlnplan.plans.world import kitchen_world
 
         kb = kb if kb is not None else default_kb()
         learned = tuple(learned)
         self.sim = default_similarity()
         self.tx = self.sim.tx
         self.store = store
-        self.state = State(world if world is not None else kitchen_world(),
+        self.state = State(world if world is not None else default_world(),
                            kb.with_sheets(learned), learned)
         self.last: Explanation | None = None
 
@@ -151,7 +162,14 @@ class Dialogue:
         when the whole turn succeeded (an interrupted turn leaves it as it was)."""
         from mlnplan.errors import MLNError
 
-        u = read_utterance(text)
+        said = " ".join(str(text).lower().split()).rstrip(".!")
+        if said in HELP_WORDS:
+            u = Command("help")
+        elif said in LEAVE_WORDS:
+            return Reply("To leave, type :quit or press Ctrl-D (what I learned is kept in "
+                         f"{self.store}).", "help")
+        else:
+            u = read_utterance(text)
         try:
             state, reply = self._dispatch(self.state, u)
         except MLNError as exc:
@@ -165,12 +183,25 @@ class Dialogue:
         return Reply(render.world_text(world, self.tx), "command")
 
     def warm_up(self) -> None:
-        """Load what the first answer needs (WordNet's index, the grammars, the plan model),
-        without changing the state."""
+        """Load what the answers need, without changing the state (:meth:`warm_up_steps`)."""
+        for _ in self.warm_up_steps():
+            pass
+
+    def warm_up_steps(self):
+        """The warm-up in small pieces, a generator: WordNet's index and the grammars, the
+        plan model, then the sheets' parses that role labelling counts when an answer is
+        learned (one sheet a step; about 7 s in all on this machine, else paid by the first
+        learned answer). The front end runs the steps between turns, one at a time."""
         from mlnplan.plans.planner import plan
+        from mlnplan.plans.roles import _sheet_relations  # per sheet; role_relations' cache
 
         read_utterance("where is the cup?")
+        yield
         plan("Put the cup on the table.", self.state.world, kb=self.state.kb, sim=self.sim)
+        yield
+        for sheet in self.state.kb.sheets:
+            _sheet_relations(sheet, self.sim)
+            yield
 
     def names(self) -> tuple[str, ...]:
         """Object ids of the workspace and the commands (for completion)."""
@@ -199,9 +230,12 @@ class Dialogue:
             what.append("what I learned")
         if prev.world != state.world:
             what.append("the workspace")
-        if prev.pending != state.pending:
-            what.append("my question")
-        return prev, Reply(f"Undone ({', '.join(what) or 'the last change'}).", "command")
+        text = f"Undone ({', '.join(what) or 'my question'})."
+        if prev.pending is not None and prev.pending != state.pending:
+            text += f" My question is open again: {prev.pending.question}"
+        elif prev.pending is None and state.pending is not None:
+            text += " I no longer wait for an answer."
+        return prev, Reply(text, "command")
 
     # -- dispatch --------------------------------------------------------------------------
     def _dispatch(self, state: State, u):
@@ -238,7 +272,16 @@ class Dialogue:
 
         with recording() as calls:
             p = plan(text, state.world, kb=state.kb, sim=self.sim)
-        self.last = Explanation(subject or text, tuple(calls))
+        # the planner names the things to ground x0, x1, ... in the order the steps need
+        # them (mlnplan.plans.planner._steps); :why checks the order against the marginals
+        symbols = {}
+        for s in p.steps:
+            for b in s.bindings:
+                if not b.abstract:
+                    symbols.setdefault((b.concept, b.properties), b.object)
+        named = [(c + (f"({','.join(props)})" if props else ""), o)
+                 for (c, props), o in symbols.items()]
+        self.last = Explanation(subject or text, tuple(calls), state.kb, tuple(named))
         return p
 
     def _instruction(self, state: State, text: str, *, answerable: bool = True):
@@ -263,6 +306,17 @@ class Dialogue:
         if p.planned:
             return state, Reply(f"I would {_lower(text)} like this.\n"
                                 + render.plan_text(p, self.tx), "plan", plan=p)
+        from mlnplan.plans.evidence import UNKNOWN_CORE
+
+        if p.status == "unknown_task" and (p.task is None or p.task.core == UNKNOWN_CORE):
+            # no action core fits the verb: a sheet for it could not be learned (its title
+            # needs a frame), so asking "How do I ...?" would lead nowhere
+            verb = p.task.verb.rsplit("-", 1)[0] if p.task and p.task.verb else text.split()[0]
+            return state, Reply(
+                f"I don't know {verb!r} as an action: none of my action cores fits it, so I "
+                "could not learn it either. Ask 'what can you do?' for the tasks I know; for a "
+                "new task with a verb I know ('make tea', 'prepare lunch') I ask how.",
+                "not_understood", plan=p)
         if p.status == "unknown_task":
             pending = self._question_for(p, text)
             best = p.procedures[0] if p.procedures else None
@@ -272,6 +326,11 @@ class Dialogue:
                     Reply(f"I don't know how to {_lower(text)}{why}. {pending.question}",
                           "question", plan=p))
         note = p.notes[0] if p.notes else "no action I know"
+        note = re.sub(r"^<string>:\d+:\d+: ", "", note)
+        first = text.split()[0].strip(",.!?") if text.split() else ""
+        if first and any(self.sim.is_a(s.name, GREETING) for s in self.tx.senses(first, pos="n")):
+            return state, Reply("Hello. Tell me what to do ('prepare breakfast', 'clear the "
+                                "table'), ask 'what can you do?', or type :help.", "help")
         return state, Reply(f"I did not understand {text!r} as an instruction ({note}). "
                             "Try e.g. 'clear the table', or :help.", "not_understood", plan=p)
 
@@ -292,6 +351,18 @@ class Dialogue:
                                 "not_understood")
         if state.pending is None:
             items = " and ".join(i.text for i in u.items)
+            hint = ("Tell me what to do ('prepare breakfast', 'clear the table'), ask 'what "
+                    "can you do?', or type :help.")
+            words = [w for i in u.items for w in (i.head,) + i.modifiers]
+            senses = [s.name for w in words for s in self.tx.senses(w.replace(" ", "_"), pos="n")]
+            if any(self.sim.is_a(s, GREETING) for s in senses):
+                return state, Reply(f"Hello. {hint}", "help")
+            heads = [s.name for i in u.items
+                     for s in self.tx.senses(i.head.replace(" ", "_"), pos="n")]
+            if heads and not any(self.sim.is_a(s, PHYSICAL) for s in heads):
+                gloss = self.tx.sense(heads[0]).definition
+                return state, Reply(f"{items!r} is not a thing I can bring or make (WordNet: "
+                                    f"{gloss}). {hint}", "not_understood")
             return state, Reply(f"What should I do with {items}? Tell me as an instruction, "
                                 f"e.g. 'bring {u.items[0].text}'.", "not_understood")
         verb = state.pending.verb[:1].upper() + state.pending.verb[1:]
@@ -303,10 +374,14 @@ class Dialogue:
 
         pending = state.pending
         title = _title(pending.task)
+        if [_title(s) for s in sentences] == [title]:  # the task again, not how to do it
+            return state, Reply(f"That is what I am asking about. {pending.question} "
+                                "(:undo withdraws my question.)", "question")
         try:
             sheet = annotate_sheet(title, sentences, kb=state.kb, sim=self.sim)
         except SheetFormatError as exc:
-            return state, Reply(f"I could not learn that: {exc}", "not_understood")
+            why = str(exc).removeprefix("<string>: ")
+            return state, Reply(f"I could not learn that: {why}", "not_understood")
         framed = [s for s in sheet.steps if s.frames]
         if not framed:
             return state, Reply("I found no action I know in that answer "
@@ -358,8 +433,10 @@ class Dialogue:
         if q.kind == "why":
             return state, Reply(self.why(), "answer")
         if q.kind == "abilities":
-            return state, Reply(render.kb_text(state.kb, state.learned, self.store, "tasks"),
-                                "answer")
+            return state, Reply(render.kb_text(state.kb, state.learned, self.store, "tasks")
+                                + "\nFor a task I don't know I ask how to do it (for a meal: "
+                                "what you want), and I keep the answer. I also answer where "
+                                "things are, and take facts about the workspace.", "answer")
         if q.kind == "see":
             return state, Reply(render.world_text(w, tx), "answer")
         if q.kind in ("how", "can"):
@@ -391,7 +468,7 @@ class Dialogue:
 
         with recording() as calls:
             dist = locate(ref.sense, w, kb=state.kb, sim=self.sim)
-        self.last = Explanation(f"where is {name}", tuple(calls))
+        self.last = Explanation(f"where is {name}", tuple(calls), state.kb)
         return state, Reply(render.location_text(ref.lemma.replace("_", " "), dist, tx),
                             "answer")
 
@@ -405,6 +482,26 @@ class Dialogue:
         from mlnplan.dialogue.commands import run_command
 
         return run_command(self, state, c)
+
+
+#: The dialogue's default workspace, in ``kb/``.
+DEFAULT_WORLD = "dialogue_kitchen.json"
+
+
+def default_world():
+    """The workspace ``mlnplan repl`` starts in: ``kb/dialogue_kitchen.json``.
+
+    It is the built-in kitchen of ``mlnplan plan`` (``kb/kitchen.json``: furniture, appliances,
+    a bowl and a cup) with what a person asking for breakfast expects in a kitchen: cereal in
+    the cupboard, an apple and a banana in the fruit basket. Each object has the sense the
+    knowledge base uses for its name (the sense ``:world add NAME`` gives it: cereal is
+    ``grain.n.02``, the bowl ``bowl.n.01``), so the procedures that need these things find
+    them; the milk is not in view (it is where the storage knowledge says to look).
+    """
+    from mlnplan.plans.world import load_world
+    from mlnplan.resources import kb_path
+
+    return load_world(kb_path(DEFAULT_WORLD))
 
 
 def _trim(state: State, keep: int) -> State:
@@ -427,8 +524,6 @@ def _title(text: str) -> str:
 
 
 def _sentences(text: str) -> list[str]:
-    import re
-
     return [s.strip() for s in re.split(r"(?<=[.;!?])\s+|;", text) if s.strip(" .;!?")]
 
 
@@ -438,4 +533,4 @@ def _unknown(words) -> str:
 
 
 __all__ = ["Dialogue", "Reply", "Request", "State", "Pending", "Explanation", "HELP",
-           "COMMANDS", "words_of_id"]
+           "COMMANDS", "default_world", "words_of_id"]
