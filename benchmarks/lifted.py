@@ -35,6 +35,7 @@ import json
 import math
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -114,7 +115,11 @@ def lifted_scaling(sizes=(10, 100, 1000, 10_000, 100_000, 1_000_000), repeat=3):
             return out
 
         t, r = _best(run, repeat)
+        # ru_maxrss only grows: with sizes in ascending order it is this size's peak (the
+        # process's imports and the smaller sizes included)
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         rows.append({"n": n, "answers": len(r.marginals), "lifted_s": t, "lifted_cpu_s": min(cpu),
+                     "peak_rss_mib": peak,
                      "p_smokes": r["Smokes(P0)"], "p_cancer": r["Cancer(P0)"],
                      "p_friends": r["Friends(P0,P1)"], "log_z": r.diagnostics["log_z"],
                      "count_vectors": r.diagnostics["count_vectors"]})
@@ -203,11 +208,15 @@ def render(sections) -> str:
                    f"{r['lifted_s']:.4f} | {r['ratio']:.0f}x | {r['max_diff']:.1e} | "
                    f"{r['p_smokes']:.5f} | {r['p_cancer']:.5f} |")
     out += ["", "## Lifted vs domain size (Smokes, Cancer: every atom; Friends(P0,P1))", "",
-            "| n | answers | lifted s | CPU s | count vectors | ln Z | P(Smokes) | P(Cancer) | "
-            "P(Friends(P0,P1)) |", "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "Peak RSS: of the benchmark process after that size (sizes in ascending order, so "
+            "the imports and the smaller sizes are included).", "",
+            "| n | answers | lifted s | CPU s | peak RSS MiB | count vectors | ln Z | P(Smokes) | "
+            "P(Cancer) | P(Friends(P0,P1)) |",
+            "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in sections["scaling"]:
         cpu = f"{r['lifted_cpu_s']:.4f}" if "lifted_cpu_s" in r else ""
-        out.append(f"| {r['n']} | {r['answers']} | {r['lifted_s']:.4f} | {cpu} | "
+        rss = f"{r['peak_rss_mib']:.0f}" if "peak_rss_mib" in r else ""
+        out.append(f"| {r['n']} | {r['answers']} | {r['lifted_s']:.4f} | {cpu} | {rss} | "
                    f"{r['count_vectors']} "
                    f"| {r['log_z']:.6g} | {r['p_smokes']:.6f} | {r['p_cancer']:.6f} | "
                    f"{r['p_friends']:.6f} |")

@@ -134,7 +134,8 @@ def lifted_rows(lifted, log, *, results_dir=None):
     out = []
     try:
         out += [{"kind": "scaling", "n": r["n"], "lifted_s": r["lifted_s"],
-                 "lifted_cpu_s": r.get("lifted_cpu_s"), "answers": r["answers"]}
+                 "lifted_cpu_s": r.get("lifted_cpu_s"), "peak_rss_mib": r.get("peak_rss_mib"),
+                 "answers": r["answers"]}
                 for r in lifted.lifted_scaling(
                      sizes=(10_000, 100_000), repeat=3)]
         out += [{"kind": "peer", **r} for r in lifted.peer_rows()]
@@ -176,6 +177,8 @@ def lifted_rows_from_markdown(text: str) -> list[dict]:
                    "answers": int(_number(r["answers"])), "lifted_s": _number(r["lifted s"])}
             if _number(r.get("CPU s", "")) is not None:
                 row["lifted_cpu_s"] = _number(r["CPU s"])
+            if _number(r.get("peak RSS MiB", "")) is not None:
+                row["peak_rss_mib"] = _number(r["peak RSS MiB"])
             rows.append(row)
     m = re.search(r"Whole command line, n = (\d+) .*?\*\*([0-9.]+) s\*\* — `([^`]+)`", text)
     if m:
@@ -251,6 +254,8 @@ def render(samplers_, smokers, lifted, *, commit, sizes) -> str:
             lines.append(f"| lifted: ln Z | — | — | — | — | skipped: {r['skipped']} |")
         elif r.get("kind") == "scaling":
             cpu = f", CPU {r['lifted_cpu_s']:.3f} s" if r.get("lifted_cpu_s") is not None else ""
+            if r.get("peak_rss_mib") is not None:
+                cpu += f", peak RSS {r['peak_rss_mib']:.0f} MiB"
             lines.append(f"| lifted: marginals, classic smokers | {r['n']:,} people | "
                          f"{r['lifted_s']:.3f} s{cpu} ({r['answers']:,} answers) | — | — | — |")
         elif r.get("kind") == "cli":
