@@ -237,6 +237,8 @@ def test_why_names_the_sheets_and_places(_wn):
     d.turn("prepare cereals")
     why = d.turn(":why").text
     assert "'Prepare cereals.'" in why.split("B: the procedure", 1)[1]
+    grounding = why.split("C: grounding", 1)[1].split("D: where", 1)[0]
+    assert "x0 = " in grounding and "milk.n.01" in grounding   # what x0, x1 ... stand for
     d.turn("where is the milk?")
     assert "p0 = " in d.turn(":why").text
 
@@ -248,3 +250,11 @@ def test_one_sentence_two_frames_is_one_step(_wn):
     text = d.turn("prepare cereal").text
     [line] = [l for l in text.splitlines() if "Slice some fruits and add them." in l]
     assert "[Cutting:" in line and "[Adding:" in line
+
+
+def test_world_calls_objects_by_their_ids_word(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    text = Dialogue().turn(":world").text
+    assert "cereal: cereal [grain.n.02] (in cupboard)" in text   # not "grain"
+    assert "counter: countertop [countertop.n.01]" in text        # the id is no lemma
