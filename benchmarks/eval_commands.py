@@ -179,13 +179,15 @@ def main(argv=None) -> int:
     total = time.perf_counter() - start
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "commands_results.json").write_text(json.dumps(
+    from mlnplan.fileio import write_text_atomically  # a run stopped midway leaves the old files whole
+
+    write_text_atomically(out / "commands_results.json", json.dumps(
         {"weighting": args.weighting, "seconds": round(total, 1),
          "cells": [results[c][p] for c in sorted(results) for p in ("paper", "merged")],
          "transfer": [transfer[c][p] for c in sorted(transfer) for p in ("paper", "merged")]}, indent=1) + "\n")
     if all((d, m) in results for d in AMT + EXPERT for m in ("bow", "ibm2", "action")):
-        (out / "commands_tables.md").write_text(tables(results, transfer, total_seconds=total, jobs=args.jobs,
-                                                       weighting=args.weighting))
+        write_text_atomically(out / "commands_tables.md", tables(results, transfer, total_seconds=total,
+                                                                 jobs=args.jobs, weighting=args.weighting))
         from mlnplan.plot import bar_chart
 
         cats = [f"{COLUMN[d]}\n{MODEL_NAMES[m]}" for d in AMT + EXPERT for m in ("bow", "ibm2", "action")]

@@ -6,11 +6,13 @@ import itertools
 import json
 import math
 import os
+import re
 
 import numpy as np
 import pytest
 
-from mlnplan.errors import DataError, ModelFileError, ModelNotTrainedError, UnknownMethodError
+from mlnplan.errors import (DataError, InvalidOptionError, ModelFileError, ModelNotTrainedError,
+                            UnknownMethodError)
 from mlnplan.language.models import (
     BagOfWords, IBMModel2, WeightedCommand, load_model, make_model, model_names, save_model,
 )
@@ -187,6 +189,24 @@ def test_save_and_load_round_trip(tmp_path, name):
     for e in (["go", "to", "red", "room"], ["go", "blue"]):
         for f in (red, blue):
             assert loaded.log_probability(e, f) == pytest.approx(model.log_probability(e, f), rel=1e-12)
+
+
+@pytest.mark.parametrize("name, options, says", [
+    ("ibm2", {"lexcial": 0.5}, "unknown option(s) lexcial"),          # a misspelt option
+    ("bow", {"length_estimate": "original"}, "length_estimate are fixed"),  # BoW has no length model
+    ("bow", {"learn_distortion": True}, "learn_distortion are fixed"),
+    ("ibm2", {"length_model": False}, "length_model are fixed"),
+])
+def test_options_a_model_does_not_take_are_refused(name, options, says):
+    with pytest.raises(InvalidOptionError, match=re.escape(says)):
+        make_model(name, **options)
+
+
+@pytest.mark.parametrize("name", ["bow", "ibm2"])
+def test_every_saved_option_is_taken_back(name):
+    model = make_model(name, lexical=0.25)
+    again = make_model(name, **model.options())
+    assert again.options() == model.options()
 
 
 def test_save_is_atomic(tmp_path, monkeypatch):

@@ -38,7 +38,7 @@ from typing import Sequence
 
 import numpy as np
 
-from mlnplan.errors import ModelNotTrainedError
+from mlnplan.errors import InvalidOptionError, ModelNotTrainedError
 from mlnplan.language.models.base import LanguageModel, WeightedCommand
 from mlnplan.language.models.length import LENGTH_ESTIMATES, LengthModel
 from mlnplan.language.models.lexical import lexical_table
@@ -179,6 +179,21 @@ class AlignmentModel(LanguageModel):
             "min_weight": self.min_weight, "alignment_samples": self.alignment_samples,
             "sample_seed": self.sample_seed, "lexical": self.lexical,
         }
+
+    def _check_fixed_options(self, given: dict) -> None:
+        """Refuse options a subclass does not take: a name the alignment core does not know, or
+        a core option the subclass fixes (``BagOfWords`` has no length model) given another value
+        than the fixed one. A saved model passes every core option back (:meth:`options`), with
+        those values, so loading still works."""
+        known = self.options()
+        unknown = sorted(set(given) - set(known))
+        if unknown:
+            raise InvalidOptionError(f"{self.name}: unknown option(s) {', '.join(unknown)}; known: "
+                                     f"{', '.join(sorted(known))}")
+        fixed = sorted(k for k, v in given.items() if v != known[k])
+        if fixed:
+            raise InvalidOptionError(f"{self.name}: option(s) {', '.join(fixed)} are fixed in this model ("
+                                     + ", ".join(f"{k}={known[k]!r}" for k in fixed) + ")")
 
     @property
     def is_fitted(self) -> bool:

@@ -44,8 +44,9 @@ class BagOfWords(AlignmentModel):
     name = "bow"
 
     def __init__(self, *, iterations: int = 10, reweight: bool = True, word_smoothing: float = 0.1,
-                 prune: float = 1e-10, lexical: float = 0.0, **ignored_alignment_options):
-        # Saved models pass back every option of the alignment core; the fixed ones are ignored.
+                 prune: float = 1e-10, lexical: float = 0.0, **fixed_options):
         super().__init__(iterations=iterations, ibm1_iterations=0, learn_distortion=False,
                          length_model=False, reweight=reweight, word_smoothing=word_smoothing,
                          prune=prune, lexical=lexical)
+        # a saved model passes back every option of the alignment core; others are refused
+        self._check_fixed_options(fixed_options)
