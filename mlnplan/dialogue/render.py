@@ -90,12 +90,23 @@ def world_text(world, tx) -> str:
         if o.inside:
             extra.append(f"in {o.inside}")
         tail = f" ({'; '.join(extra)})" if extra else ""
-        lines.append(f"  {o.id}: {spoken(o.type, tx)} [{o.type}]{tail}")
+        lines.append(f"  {o.id}: {_called(o, tx)} [{o.type}]{tail}")
     if world.absent:
         lines.append("  known to be absent: " + ", ".join(world.absent))
     for t, p in world.not_at:
         lines.append(f"  {t} is not at {p}")
     return "\n".join(lines)
+
+
+def _called(o, tx) -> str:
+    """What to call a workspace object: its id when that is one of its type's words (the
+    cereal of type grain.n.02 is "cereal", not "grain"), else the type's first word."""
+    try:
+        if o.id.lower() in tx.sense(o.type).lemmas:
+            return o.id.replace("_", " ")
+    except Exception:  # noqa: BLE001 - a name to print must never fail a reply
+        pass
+    return spoken(o.type, tx)
 
 
 def kb_text(kb, learned, store_path, what: str) -> str:
@@ -155,10 +166,30 @@ def why_text(explanation, mln, *, atoms: int = 6, formulas: int = 4) -> str:
                       key=lambda av: (-av[1], str(av[0])))[:atoms]
         if marg:
             lines.append("   probabilities: " + ", ".join(f"P({a}) = {v:.3f}" for a, v in marg))
-            legend = _legend(marg, explanation.kb)
+            legend = _legend(marg, explanation.kb) + _symbols(run, explanation.symbols)
             if legend:
                 lines.append("   where " + ", ".join(legend))
     return "\n".join(lines)
+
+
+def _symbols(run, symbols) -> list[str]:
+    """``x0 = grain.n.02, ...`` for a grounding call (part C), when the plan's symbols agree
+    with its marginals (each symbol's most probable object is the one the plan bound); else
+    nothing rather than a wrong legend."""
+    from mlnplan.plans.evidence import UNSEEN
+
+    best: dict[str, tuple[float, str]] = {}
+    for atom, v in run.marginals.items():
+        if atom.predicate == "grounds":
+            x, o = (str(a) for a in atom.args)
+            if (-v, o) < (-best.get(x, (-1.0, ""))[0], best.get(x, (-1.0, ""))[1]):
+                best[x] = (v, o)   # ties to the smaller id, as the planner breaks them
+    if not best or len(best) != len(symbols):
+        return []
+    for k, (concept, obj) in enumerate(symbols):
+        if best.get(f"x{k}", (0.0, None))[1] != (obj if obj is not None else UNSEEN):
+            return []
+    return [f"x{k} = {concept}" for k, (concept, _) in enumerate(symbols)]
 
 
 def _legend(marginals, kb) -> list[str]:
