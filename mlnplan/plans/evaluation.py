@@ -223,7 +223,7 @@ def evaluate_scenario(scenario: str, *, n: int = 50, seed: int = 0, kb=None, sim
         if scenario == "missing":
             ok, why = _missing_case(p, sheet, answer_kb, case.world, sim, mln)
         else:
-            b = next((b for s in p.steps for b in s.bindings if b.concept == case.concept), None)
+            b = scored_binding(p, case.concept)
             if scenario == "context":
                 ok = b is not None and b.object == case.expected
                 got = None if b is None else b.object
@@ -241,6 +241,15 @@ def evaluate_scenario(scenario: str, *, n: int = 50, seed: int = 0, kb=None, sim
             failures.append(f"{sheet.title} [{case.concept}]: {why}")
     return ScenarioReport(scenario, len(cases), correct, None if scenario == "missing" else base,
                           time.perf_counter() - t0, tuple(failures), n_folds)
+
+
+def scored_binding(p, concept):
+    """The binding of ``concept`` that *context* and *partial* score: the first one that is
+    not abstract. A step refined into sub-steps ("Serve some wine.") binds its roles
+    abstractly (no object); its sub-steps ("Fill the glass with the beverage.") bind the
+    concept to the workspace, and that is what the plan does with it."""
+    return next((b for s in p.steps for b in s.bindings
+                 if b.concept == concept and not b.abstract), None)
 
 
 def _average_baseline(concept, kb, sim) -> str | None:
