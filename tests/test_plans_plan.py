@@ -104,3 +104,15 @@ def test_cli_plan_and_locate_json(kb, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["object"] == "milk.n.01"
     assert max(out["locations"], key=out["locations"].get) == "electric_refrigerator.n.01"
+
+
+def test_title_noun_sense_is_chosen_against_the_known_procedures(kb):
+    # "pasta" is pasta.n.01 (the dough) first in WordNet, pasta.n.02 (the dish) in the title of
+    # "Boil pasta."; the sense is inferred jointly with the core, knowing which senses the
+    # core's procedures are about (titled), so the task is known in the built-in kitchen
+    for text, sense in (("Boil pasta.", "pasta.n.02"), ("Make an oatmeal.", "oatmeal.n.02")):
+        p = plan(text, kb=kb)
+        assert p.task.objects[0][1] == sense, (text, p.task)
+        assert p.status == "planned" and p.procedures[0].title == text
+    # a task no sheet is about stays unknown
+    assert plan("Prepare breakfast.", kb=kb).status == "unknown_task"

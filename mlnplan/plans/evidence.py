@@ -96,6 +96,8 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
                 _add(atoms, "seen_sense", (aconst, s))
             for c in cores:
                 _add(atoms, "suits", (s, c), sim.best(s, kb.fillers.get(c, ())))
+                if any(sim.is_a(s, t) for t in kb.title_senses.get(c, ())):
+                    _add(atoms, "titled", (s, c))
     senses = tuple(dict.fromkeys(s for v in candidates.values() for s in v))
     domains = (("verb", (vconst,)), ("word", tuple(c for c in candidates if c != vconst)),
                ("sense", senses), ("core", cores + (UNKNOWN_CORE,)))

@@ -111,6 +111,16 @@ class KnowledgeBase:
         return {c: tuple(v) for c, v in out.items()}
 
     @cached_property
+    def title_senses(self) -> dict[str, tuple[str, ...]]:
+        """Action core -> the object senses of the howtos' titles with that core (what a known
+        procedure of the core is about: "Boil pasta." gives Boiling -> pasta.n.02)."""
+        out: dict[str, dict] = {}
+        for s in self.howtos:
+            for _, filler in s.frame.objects:
+                out.setdefault(s.frame.core, {})[filler.sense] = None
+        return {c: tuple(v) for c, v in out.items()}
+
+    @cached_property
     def role_fillers(self) -> dict[tuple[str, str], tuple[str, ...]]:
         """(action core, role) -> the senses seen filling it."""
         out: dict[tuple[str, str], dict] = {}
