@@ -25,6 +25,11 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 EX = ROOT / "examples" / "dialogue"
 SCRIPTS = ("breakfast", "clear_table", "milkshake")
+#: Besides the transcripts: answers of steps to "How do I ...?" in the default workspace (the
+#: answer's sentences are read by the plan model one by one; part A's exact inference grows
+#: with the senses of their nouns).
+TAUGHT = (("make tea", "Boil water. Put the tea bag into the cup."),
+          ("make coffee", "Boil water. Pour the water into the cup."))
 
 
 def _script(name):
@@ -72,6 +77,18 @@ def rows(repeat: int = 3):
                 d.turn(again[0])
                 ts.append(time.perf_counter() - t)
             out.append(("breakfast_again", again[0] + " (after a restart)", min(ts), max(ts)))
+    for task, answer in TAUGHT:
+        asked, taught = [], []
+        for _ in range(repeat):
+            d = _dialogue(None, [])
+            t = time.perf_counter()
+            d.turn(task)
+            asked.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            d.turn(answer)
+            taught.append(time.perf_counter() - t)
+        out += [("steps answer", task, min(asked), max(asked)),
+                ("steps answer", answer, min(taught), max(taught))]
     return out, warm
 
 

@@ -258,3 +258,13 @@ def test_world_calls_objects_by_their_ids_word(_wn):
     text = Dialogue().turn(":world").text
     assert "cereal: cereal [grain.n.02] (in cupboard)" in text   # not "grain"
     assert "counter: countertop [countertop.n.01]" in text        # the id is no lemma
+
+
+def test_a_learned_sheet_it_would_not_use_says_what_is_missing(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    d = Dialogue()                                       # no toast in make repl's kitchen
+    d.turn("prepare breakfast")
+    r = d.turn("toast")
+    assert r.kind == "learned" and not r.plan.planned
+    assert "I see no toast here" in r.text

@@ -401,10 +401,17 @@ class Dialogue:
         if p.planned:
             body = f"I would {_lower(pending.task)} like this.\n" + render.plan_text(p, self.tx)
         else:
+            from mlnplan.plans.evidence import available, needed_concepts
+
             best = p.procedures[0] if p.procedures else None
+            lacking = [c for c, _ in needed_concepts(sheet)
+                       if not available(c, new.world, self.sim)]
             body = ("In this workspace I still would not use it"
                     + (f" ({best.title!r} has p={best.probability:.2f})" if best else "")
-                    + ": :why shows the evidence.")
+                    + (": I see no " + ", ".join(spoken(c, self.tx) for c in lacking)
+                       + " here (:world add NAME, or 'there is NAME on the table')"
+                       if lacking else "")
+                    + "; :why shows the evidence.")
         return new, Reply(head + "\n" + body, "learned", plan=p, learned=sheet)
 
     def _remember_storage(self, state: State, text: str, thing: str, place: str):
