@@ -116,3 +116,36 @@ def test_title_noun_sense_is_chosen_against_the_known_procedures(kb):
         assert p.status == "planned" and p.procedures[0].title == text
     # a task no sheet is about stays unknown
     assert plan("Prepare breakfast.", kb=kb).status == "unknown_task"
+
+
+def test_frames_without_a_verb_get_the_verb_of_their_sentence(wordnet):
+    from mlnplan.plans.sheets import parse_sheets
+    from mlnplan.plans.verbs import derive_verbs
+    from mlnplan.taxonomy import taxonomy
+
+    raw = load_kb(derive=False)
+    # PRAC's data has no action_verb on any Adding frame; the files stay as written
+    assert not any(f.role("action_verb") for f in raw.all_frames if f.core == "Adding")
+    sheets = parse_sheets(
+        "sheet: Keep cheese in the fridge.\n"
+        "frame: Storing obj_to_be_stored=cheese.n.01 location=electric_refrigerator.n.01\n"
+        "sheet: Prepare a fruit salad.\nframe: Cooking action_verb=cook.v.02 obj_to_be_cooked=salad.n.01\n"
+        "step: Slice some fruits and add them.\n"
+        "frame: Cutting action_verb=slice.v.03 obj_to_be_cut=edible_fruit.n.01\n"
+        "frame: Adding theme=edible_fruit.n.01\n"
+        "step: Pour the juice into the bowl.\n"
+        "frame: Pouring stuff=juice.n.01 goal=bowl.n.03\n"
+        "step: Pour the milk into the bowl.\n"
+        "frame: Pouring action_verb=pour.v.01 stuff=milk.n.01 goal=bowl.n.03\n")
+    fact, salad = derive_verbs(sheets, taxonomy())
+    assert fact.frame.role("action_verb").sense == "keep.v.01"
+    cut, add = salad.steps[0].frames
+    assert cut == sheets[1].steps[0].frames[0]                 # annotated: kept
+    assert add.role("action_verb").sense == "add.v.01"          # the verb slice did not take
+    # a verb sense the core has elsewhere in the sheets wins
+    assert salad.steps[1].frames[0].role("action_verb").sense == "pour.v.01"
+
+
+def test_adding_and_storing_are_known_cores(kb):
+    assert plan("Add the tea bags.", kb=kb).task.core == "Adding"
+    assert plan("Keep the jam in the cupboard.", kb=kb).task.core == "Storing"

@@ -82,6 +82,10 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
         for c in cores:
             _add(atoms, "evokes", (s, c), sim.best(s, kb.verb_senses.get(c, ())))
     extra = kb.word_senses(sim)
+    # the objects of the howto titles whose core the verb can evoke (a sense of the verb is
+    # one seen with that core): what a known procedure for this verb is about
+    titles = [t for c in cores if set(keep_v) & set(kb.verb_senses.get(c, ()))
+              for t in kb.title_senses.get(c, ())]
     for aconst, alemma in args:
         all_n, keep_n = candidate_senses(tx, alemma, "n", seen_nouns,
                                          extra=extra.get(alemma, ()))
@@ -94,10 +98,10 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
             _add(atoms, "frequent", (aconst, s), 1.0 / (1 + all_n.index(s)))
             if s in seen_nouns:
                 _add(atoms, "seen_sense", (aconst, s))
+            if any(sim.is_a(s, t) for t in titles):
+                _add(atoms, "titled", (aconst, s))
             for c in cores:
                 _add(atoms, "suits", (s, c), sim.best(s, kb.fillers.get(c, ())))
-                if any(sim.is_a(s, t) for t in kb.title_senses.get(c, ())):
-                    _add(atoms, "titled", (s, c))
     senses = tuple(dict.fromkeys(s for v in candidates.values() for s in v))
     domains = (("verb", (vconst,)), ("word", tuple(c for c in candidates if c != vconst)),
                ("sense", senses), ("core", cores + (UNKNOWN_CORE,)))

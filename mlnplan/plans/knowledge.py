@@ -189,10 +189,13 @@ def _sheet_word_senses(sheet, sim) -> dict[str, frozenset[str]]:
     return got
 
 
-def load_kb(paths=(), *, include_default: bool = True, cores=None) -> KnowledgeBase:
+def load_kb(paths=(), *, include_default: bool = True, cores=None,
+            derive: bool = True) -> KnowledgeBase:
     """Read sheets from ``paths`` (files or folders), after the bundled ones by default.
 
     A user knowledge file that does not exist yet is skipped (nothing learned so far).
+    ``derive``: give every frame without an ``action_verb`` the verb of its sentence's parse
+    (:func:`mlnplan.plans.verbs.derive_verbs`; ``False`` reads the files as written).
     """
     cores = cores if cores is not None else load_actioncores()
     allowed = roles_of(cores)
@@ -212,6 +215,11 @@ def load_kb(paths=(), *, include_default: bool = True, cores=None) -> KnowledgeB
             continue
         sheets.extend(load_sheets(p, roles_of=allowed))
         sources.append(str(p))
+    if derive:
+        from mlnplan.plans.verbs import derive_verbs
+        from mlnplan.taxonomy import taxonomy
+
+        sheets = list(derive_verbs(sheets, taxonomy()))
     return KnowledgeBase(tuple(sheets), cores, tuple(sources))
 
 
