@@ -13,7 +13,9 @@ Marginals are accumulated with a running log-sum-exp, so chunks never overflow.
 The network is first split into independent connected components
 (:mod:`mlnplan.inference.components`); each is enumerated on its own, so the cost is the sum of
 the components' world counts, not their product. A component that is one mutex block and
-nothing else is solved without the world matrix (:mod:`mlnplan.inference.block_exact`). If
+nothing else is solved without the world matrix (:mod:`mlnplan.inference.block_exact`); one
+whose rows read few unknown atoms each, by summing small per-row tables where that is cheaper
+than evaluating every row in every world (:mod:`mlnplan.inference.factored`). If
 the largest component has more than ``max_worlds`` worlds (default ``2**22``) it raises
 :class:`~mlnplan.errors.TooManyWorldsError` before doing any work.
 
@@ -40,6 +42,7 @@ import numpy as np
 from mlnplan.errors import GroundingError, HardConstraintViolation, TooManyWorldsError
 from mlnplan.inference.block_exact import block_marginals, is_single_block
 from mlnplan.inference.components import decompose
+from mlnplan.inference.factored import factored_marginals
 from mlnplan.inference.result import Result
 from mlnplan.inference.targets import resolve_targets
 
@@ -254,9 +257,15 @@ def exact_marginals(net, *, queries=None, max_worlds=None) -> Result:
         if not mine:  # nothing asked about it: it only scales Z
             skipped += 1
             continue
-        # one mutex block and nothing else free: k worlds, each row evaluated once per atom
-        z, top, num = (block_marginals if is_single_block(comp) else _component_marginals)(
-            net, comp, [targets[k] for k in mine])
+        # one mutex block and nothing else free: k worlds, each row evaluated once per atom;
+        # else the rows' small tables summed (factored), where that is cheaper than
+        # evaluating every row in every world, or enumeration
+        asked = [targets[k] for k in mine]
+        if is_single_block(comp):
+            z, top, num = block_marginals(net, comp, asked)
+        else:
+            got = factored_marginals(net, comp, asked, cost=enumeration_cost(comp))
+            z, top, num = got if got is not None else _component_marginals(net, comp, asked)
         log_z += top + np.log(z)
         for k, v in zip(mine, num / z):
             marg[targets[k].key] = float(v)
@@ -308,6 +317,11 @@ def _single_atom_components(net, comps):
     if np.isneginf(log_z).any():
         raise HardConstraintViolation("no world satisfies the hard formulas given the evidence")
     return np.exp(lw[1] - log_z), log_z
+
+
+def enumeration_cost(comp) -> int:
+    """Cells enumeration evaluates on ``comp``: worlds x the slots of all its rows."""
+    return comp.n_worlds * max(1, sum(b.atoms.size for b in comp.batches))
 
 
 def _component_marginals(net, comp, targets):
