@@ -215,7 +215,8 @@ def sheet_index(session, sheet) -> int:
     return -1
 
 
-#: Roles whose filler a procedure makes rather than uses ("Make a milkshake.": the milkshake).
+#: Roles whose filler a procedure makes rather than uses ("Make a milkshake.": the milkshake),
+#: unless a storage fact keeps it somewhere (then it is fetched: "Prepare a fruit.").
 PRODUCT_ROLES = frozenset({"obj_to_be_cooked"})
 
 
@@ -309,7 +310,10 @@ def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) 
                     procedures = procs
                 probability *= procs[0].probability
                 chosen = kb.sheets[procs[0].index]
-                products |= {f.sense for r, f in chosen.frame.objects if r in PRODUCT_ROLES}
+                # a thing the storage knowledge keeps somewhere is fetched, not made ("Prepare
+                # a fruit.": the fruit is looked for in the basket)
+                products |= {f.sense for r, f in chosen.frame.objects if r in PRODUCT_ROLES
+                             and not any(sim.is_a(f.sense, t) for t, _ in kb.storage)}
                 products |= {s for s in senses if any(sim.is_a(s, p) for p in products)}
                 _expand(session, chosen, senses, 0, raw, mentioned)
             elif core is not None and core.executable:

@@ -11,8 +11,9 @@ feature computed from *other* sheets is worth:
   the same sentence with *every* sheet using that core left out: the truth is ``Unknown``
   (what the model must say of a verb no sheet knows), which learns the ``Unknown`` weight;
 * **B** (procedure): every howto's title as an instruction, once with its sheet among the
-  candidates (truth: that sheet) and once without it and its duplicates (truth: ``NoSheet``,
-  unless another title covers it);
+  candidates (truth: that sheet), once more with one of its needed objects (seeded) not in
+  view (truth: still that sheet — the robot's view is partial, the object is looked for), and
+  once without it and its duplicates (truth: ``NoSheet``, unless another title covers it);
 * **C** (grounding): every object a howto needs, in generated workspaces: its own type, a kind
   of it, a sibling when the concept is known to be absent, two objects that differ in a required state,
   two kinds of it of which the instruction names one (``asked_for``), its direct hypernym
@@ -173,6 +174,13 @@ def sheet_databases(kb, sim, *, skip=(), seed=0) -> list[Database]:
         pos = {i: k for k, (i, _) in enumerate(cands)}
         e = ev.sheet_evidence(senses, [(pos[i], s) for i, s in cands], world, sim)
         dbs.append(_db(e, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
+        if needs:
+            # the robot's view is partial: one needed object (seeded) is not in view, and the
+            # procedure is still the one that achieves the task (the object is looked for)
+            gone = _pick(seed, f"B\0{sheet.source}\0{sheet.title}", sorted(set(needs)), 1)[0]
+            partial = World(tuple(o for o in world.objects if o.type != gone))
+            e3 = ev.sheet_evidence(senses, [(pos[i], s) for i, s in cands], partial, sim)
+            dbs.append(_db(e3, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
         same = {i for i, s in cands if s.frame == sheet.frame}
         rest = [(k, s) for k, (i, s) in enumerate(c for c in cands if c[0] not in same)]
         e2 = ev.sheet_evidence(senses, rest, world, sim)
