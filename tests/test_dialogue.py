@@ -268,3 +268,20 @@ def test_a_learned_sheet_it_would_not_use_says_what_is_missing(_wn):
     r = d.turn("toast")
     assert r.kind == "learned" and not r.plan.planned
     assert "I see no toast here" in r.text
+
+
+def test_phrases_with_of_are_read_not_crashed_on(_wn):
+    """"a cup of milk": "of" was a dropped terminal, so the phrase's preposition had no word
+    and reading it raised IndexError (the REPL ended with a traceback)."""
+    from mlnplan.dialogue.manager import Dialogue
+    from mlnplan.dialogue.utterance import Want, read_utterance
+
+    u = read_utterance("I want a cup of milk")
+    assert isinstance(u, Want) and u.items[0].text == "a cup of milk"
+    assert u.items[0].place.preposition == "of" and u.items[0].place.phrase.head == "milk"
+    d = Dialogue()
+    d.turn("prepare breakfast")
+    r = d.turn("a bowl of cereal and a piece of fruit")
+    assert r.kind == "learned" and r.plan.planned
+    assert "Fill a bowl with cereal." in r.text
+    assert d.turn("where is the bag of flour?").text

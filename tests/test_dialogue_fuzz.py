@@ -19,6 +19,7 @@ _templates = st.sampled_from([
     "there is a {} on the {}", "I want {} and {}", "{} and {}", "what is a {}?",
     "the {} is kept in the {}", "is there a {}?", ":world add {} {}", ":world remove {}",
     ":kb {}", ":{}", "how do I {} the {}?", "{} the {}", "the {} on the {} is {}",
+    "I want a {} of {}", "a {} of {} and a {}", "where is the {} of {}?", "the {} of {} is empty",
 ])
 
 
