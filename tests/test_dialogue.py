@@ -260,14 +260,33 @@ def test_world_calls_objects_by_their_ids_word(_wn):
     assert "counter: countertop [countertop.n.01]" in text        # the id is no lemma
 
 
-def test_a_learned_sheet_it_would_not_use_says_what_is_missing(_wn):
+def test_a_learned_step_whose_thing_is_not_in_view_is_planned_with_where_to_look(_wn):
     from mlnplan.dialogue.manager import Dialogue
 
-    d = Dialogue()                                       # no toast in make repl's kitchen
+    d = Dialogue()                                       # no bread in make repl's kitchen
     d.turn("prepare breakfast")
     r = d.turn("toast")
-    assert r.kind == "learned" and not r.plan.planned
-    assert "I see no toast here" in r.text
+    assert r.kind == "learned" and r.plan.planned        # toast is made from bread ...
+    assert "Put the bread into the toaster." in r.text
+    assert "bread: not in view, look in: breadbasket" in r.text  # ... which is looked for
+
+
+def test_a_learned_step_with_no_known_procedure_is_asked_about_then_the_task_planned(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    d = Dialogue()
+    d.turn("prepare breakfast")
+    r = d.turn("a steak")                                # no sheet says how to prepare a steak
+    assert r.kind == "question" and r.learned is not None
+    assert r.text.endswith("How do I prepare a steak?")
+    assert d.state.pending.then == "prepare breakfast"
+    r = d.turn("Put the steak into the pan.")
+    assert r.kind == "learned" and r.plan.planned and d.state.pending is None
+    assert "I would prepare breakfast like this." in r.text  # the outer task, planned again
+    assert "1. Prepare a steak." in r.text and "2. Put the steak into the pan." in r.text
+    assert [s.title for s in d.state.learned] == ["Prepare breakfast.", "Prepare a steak."]
+    d.turn(":undo")
+    assert d.state.pending.question == "How do I prepare a steak?"
 
 
 def test_phrases_with_of_are_read_not_crashed_on(_wn):

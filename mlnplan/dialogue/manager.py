@@ -77,6 +77,7 @@ class Pending:
     question: str      # what was asked
     verb: str          # the instruction's verb as written ("prepare"), for "I want X"
     kind: str          # "how" (steps expected) or "want" (things expected)
+    then: str | None = None  # the task this one is a step of, planned once it is learned
 
 
 @dataclass(frozen=True)
@@ -397,9 +398,17 @@ class Dialogue:
                 "learned, :undo takes it back).")
         if skipped:
             head += " I did not understand: " + "; ".join(repr(s) for s in skipped) + "."
-        p = self._plan(new, pending.task)
+        gap = self._unknown_step(new, sheet)
+        if gap is not None:  # a step of the answer is itself a task I have no procedure for
+            outer = pending.then or pending.task
+            sub = replace(self._question_for(gap, _lower(gap.text)), then=outer)
+            return (replace(new, pending=sub),
+                    Reply(f"{head}\nTo {_lower(outer)} I need to {_lower(gap.text)}, and I "
+                          f"don't know how. {sub.question}", "question", plan=gap, learned=sheet))
+        task = pending.then or pending.task
+        p = self._plan(new, task)
         if p.planned:
-            body = f"I would {_lower(pending.task)} like this.\n" + render.plan_text(p, self.tx)
+            body = f"I would {_lower(task)} like this.\n" + render.plan_text(p, self.tx)
         else:
             from mlnplan.plans.evidence import available, needed_concepts
 
@@ -413,6 +422,24 @@ class Dialogue:
                        if lacking else "")
                     + "; :why shows the evidence.")
         return new, Reply(head + "\n" + body, "learned", plan=p, learned=sheet)
+
+    def _unknown_step(self, state: State, sheet):
+        """The plan of the first step of a just learned ``sheet`` that names a task with no
+        known procedure ("Prepare a steak."), or ``None``. Only steps whose action core is
+        not executable and that name a thing to act on count: "Serve." is a step the robot
+        takes as it is."""
+        from mlnplan.plans.evidence import ABSTRACT_ROLES, UNKNOWN_CORE
+        from mlnplan.plans.planner import plan
+
+        for step in sheet.steps:
+            cores = [state.kb.cores.get(f.core) for f in step.frames]
+            objects = [r for f in step.frames for r, _ in f.objects if r not in ABSTRACT_ROLES]
+            if not objects or any(c is None or c.executable for c in cores):
+                continue
+            p = plan(step.sentence, state.world, kb=state.kb, sim=self.sim)
+            if p.status == "unknown_task" and p.task is not None and p.task.core != UNKNOWN_CORE:
+                return p
+        return None
 
     def _remember_storage(self, state: State, text: str, thing: str, place: str):
         from mlnplan.plans.knowledge import PLACE_ROLE, STORED_ROLE, STORING
