@@ -216,8 +216,20 @@ def sheet_index(session, sheet) -> int:
 
 
 #: Roles whose filler a procedure makes rather than uses ("Make a milkshake.": the milkshake),
-#: unless a storage fact keeps it somewhere (then it is fetched: "Prepare a fruit.").
+#: unless it is fetched (:func:`_products`).
 PRODUCT_ROLES = frozenset({"obj_to_be_cooked"})
+
+
+def _products(sheet, kb, sim) -> set[str]:
+    """The things ``sheet`` makes: its title's fillers of a product role, except those that
+    exist before it starts — a storage fact keeps them somewhere, or its first step already
+    acts on them or on a kind of them ("Prepare a fruit.": "Place the fruit on the table.";
+    "Make toast." makes the toast: its first step puts the bread in)."""
+    first = ([f.sense for fr in sheet.steps[0].frames for _, f in fr.objects]
+             if sheet.steps else [])
+    return {f.sense for r, f in sheet.frame.objects if r in PRODUCT_ROLES
+            and not any(sim.is_a(f.sense, t) for t, _ in kb.storage)
+            and not any(sim.is_a(x, f.sense) for x in first)}
 
 
 def _steps(session, raw, mentioned, products=frozenset()) -> tuple[PlanStep, ...]:
@@ -310,10 +322,7 @@ def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) 
                     procedures = procs
                 probability *= procs[0].probability
                 chosen = kb.sheets[procs[0].index]
-                # a thing the storage knowledge keeps somewhere is fetched, not made ("Prepare
-                # a fruit.": the fruit is looked for in the basket)
-                products |= {f.sense for r, f in chosen.frame.objects if r in PRODUCT_ROLES
-                             and not any(sim.is_a(f.sense, t) for t, _ in kb.storage)}
+                products |= _products(chosen, kb, sim)
                 products |= {s for s in senses if any(sim.is_a(s, p) for p in products)}
                 _expand(session, chosen, senses, 0, raw, mentioned)
             elif core is not None and core.executable:
