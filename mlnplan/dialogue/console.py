@@ -33,6 +33,10 @@ class Console:
         self.err = err or sys.stderr
         self.saved = dialogue.state.learned
         self._lock = threading.Lock()      # a turn or one warm-up step at a time
+        # set while a turn waits for the lock: a Lock is not fair, and the warm-up thread,
+        # taking it again at once after each step, kept a piped first line waiting for the
+        # whole warm-up (4.4 s)
+        self._turn_waiting = threading.Event()
         self._stop = threading.Event()
         self._warm = threading.Thread(target=self._warm_up, daemon=True)
         self._warm_error: BaseException | None = None
@@ -42,6 +46,8 @@ class Console:
         steps, done = self.dialogue.warm_up_steps(), object()
         try:
             while not self._stop.is_set():
+                while self._turn_waiting.is_set() and not self._stop.is_set():
+                    self._stop.wait(0.01)
                 with self._lock:
                     if next(steps, done) is done:
                         return
@@ -106,8 +112,13 @@ class Console:
 
     def handle(self, line: str) -> bool:
         """One turn; False when the session should end."""
-        with self._lock:
-            reply = self.dialogue.turn(line)
+        self._turn_waiting.set()
+        try:
+            with self._lock:
+                self._turn_waiting.clear()
+                reply = self.dialogue.turn(line)
+        finally:
+            self._turn_waiting.clear()
         self.say(reply.text)
         self._save()
         return self._request(reply)

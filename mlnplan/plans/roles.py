@@ -75,13 +75,19 @@ def _sheet_relations(sheet, sim) -> tuple:
     return got
 
 
-def role_relations(kb, sim) -> dict:
+def role_relations(kb, sim, core: str | None = None) -> dict:
     """``{(core, role): {relation: count}}`` over the sheets of ``kb``: how the sheets'
-    sentences express each role (cached per sheet)."""
+    sentences express each role (cached per sheet). With ``core``, only that core's entries,
+    from the sheets that have a frame of it (the others' sentences are not parsed)."""
     out: dict = {}
     for sheet in kb.sheets:
-        for core, role, rel in _sheet_relations(sheet, sim):
-            d = out.setdefault((core, role), {})
+        if core is not None and sheet.frame.core != core and not any(
+                f.core == core for st in sheet.steps for f in st.frames):
+            continue
+        for c, role, rel in _sheet_relations(sheet, sim):
+            if core is not None and c != core:
+                continue
+            d = out.setdefault((c, role), {})
             d[rel] = d.get(rel, 0) + 1
     return out
 
@@ -94,7 +100,7 @@ def infer_roles(session, core, parsed, action, senses) -> dict[str, tuple[str, f
     if not words or core not in session.kb.cores:
         return {}
     e = ev.role_evidence(core, words, session.kb, session.sim,
-                         role_relations(session.kb, session.sim))
+                         role_relations(session.kb, session.sim, core))
     r = session.infer(e)
     out = {}
     for c, _, _ in words:
