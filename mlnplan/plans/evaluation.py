@@ -181,6 +181,19 @@ def _storage_indices(kb, thing):
             and s.frame.role("obj_to_be_stored") and s.frame.role("obj_to_be_stored").sense == thing]
 
 
+def kb_and_similarity(kb=None, sim=None):
+    """``kb`` and ``sim``, the bundled sheets and the default similarity where ``None``."""
+    if kb is None:
+        from mlnplan.plans.knowledge import default_kb
+
+        kb = default_kb()
+    if sim is None:
+        from mlnplan.plans.similarity import default_similarity
+
+        sim = default_similarity()
+    return kb, sim
+
+
 def evaluate_scenario(scenario: str, *, n: int = 50, seed: int = 0, kb=None, sim=None,
                       progress: bool = False, n_folds: int = 5,
                       caches=None) -> ScenarioReport:
@@ -192,14 +205,7 @@ def evaluate_scenario(scenario: str, *, n: int = 50, seed: int = 0, kb=None, sim
 
     if scenario not in SCENARIOS:
         raise InvalidOptionError(f"unknown scenario {scenario!r}; known: {', '.join(SCENARIOS)}")
-    if kb is None:
-        from mlnplan.plans.knowledge import default_kb
-
-        kb = default_kb()
-    if sim is None:
-        from mlnplan.plans.similarity import default_similarity
-
-        sim = default_similarity()
+    kb, sim = kb_and_similarity(kb, sim)
     t0 = time.perf_counter()
     cases = build_cases(kb, sim, scenario, n=n, seed=seed)
     fold_of = folds(kb, n_folds)

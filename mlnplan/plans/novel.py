@@ -26,7 +26,7 @@ import re
 import time
 
 from mlnplan.plans.evaluation import (ScenarioReport, _average_baseline, _storage_indices,
-                                      folds, held_out_weights)
+                                      folds, held_out_weights, kb_and_similarity)
 
 NOVEL = ("objects", "tasks")
 
@@ -108,14 +108,7 @@ def evaluate_novel(kind: str, *, n: int = 50, seed: int = 0, kb=None, sim=None,
 
     if kind not in NOVEL:
         raise InvalidOptionError(f"unknown kind {kind!r}; known: {', '.join(NOVEL)}")
-    if kb is None:
-        from mlnplan.plans.knowledge import default_kb
-
-        kb = default_kb()
-    if sim is None:
-        from mlnplan.plans.similarity import default_similarity
-
-        sim = default_similarity()
+    kb, sim = kb_and_similarity(kb, sim)
     t0 = time.perf_counter()
     caches = {} if caches is None else caches
     models = caches.setdefault(("models", n_folds, seed), {})
