@@ -304,3 +304,19 @@ def test_phrases_with_of_are_read_not_crashed_on(_wn):
     assert r.kind == "learned" and r.plan.planned
     assert "Fill a bowl with cereal." in r.text
     assert d.turn("where is the bag of flour?").text
+
+
+def test_never_mind_withdraws_the_open_question(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    d = Dialogue()
+    assert "no open question" in d.turn("never mind").text
+    d.turn("prepare breakfast")
+    assert d.state.pending is not None
+    r = d.turn("Never mind.")
+    assert r.text.startswith("OK, I won't prepare breakfast") and d.state.pending is None
+    assert d.state.learned == ()
+    r = d.turn("clear the table")           # an instruction again, not an answer
+    assert r.kind != "learned" and d.state.learned == ()
+    assert "My question is open again" in d.turn(":undo").text  # a plan changes no state
+    assert d.state.pending.question == "What do you want for breakfast?"

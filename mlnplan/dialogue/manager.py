@@ -47,6 +47,9 @@ COMMANDS = ("world", "kb", "why", "undo", "save", "help", "quit")
 #: "quit" and the like get how to leave (a piped script must not end by a word).
 HELP_WORDS = frozenset({"help", "help me", "?", "help?", "what now?"})
 LEAVE_WORDS = frozenset({"quit", "exit", "bye", "goodbye", "bye bye", "stop"})
+#: Withdraw the robot's open question (the task is left undone, nothing is learned).
+DISMISS_WORDS = frozenset({"never mind", "nevermind", "forget it", "cancel", "skip it",
+                           "skip", "no matter"})
 #: WordNet senses that tell a bare noun is about things (bring, make) or a greeting.
 PHYSICAL = "physical_entity.n.01"
 GREETING = "greeting.n.01"
@@ -55,7 +58,8 @@ Tell me what to do ("clear the table", "make a strawberry milkshake"), tell me f
 on the left is empty", "the milk is not in the fridge", "there is no glass", "the jam is kept
 in the fridge"), or ask ("where is the milk?", "what can you do?", "what do you see?",
 "how do I make tea?"). When I ask how to do something, answer with the steps ("Boil water.
-Put the tea bag into the cup.") or with what you want ("I want cereal and a fruit").
+Put the tea bag into the cup.") or with what you want ("I want cereal and a fruit"), or say
+"never mind" to drop the question.
 Commands:
   :world                          show the workspace
   :world load FILE.json           use another workspace
@@ -166,6 +170,14 @@ class Dialogue:
         said = " ".join(str(text).lower().split()).rstrip(".!")
         if said in HELP_WORDS:
             u = Command("help")
+        elif said.strip(" ,") in DISMISS_WORDS:
+            pending = self.state.pending
+            if pending is None:
+                return Reply("I have no open question to drop. Tell me what to do, or :help.",
+                             "help")
+            self._commit(replace(self.state, pending=None))
+            return Reply(f"OK, I won't {_lower(pending.then or pending.task)} for now "
+                         "(:undo asks again).", "command")
         elif said in LEAVE_WORDS:
             return Reply("To leave, type :quit or press Ctrl-D (what I learned is kept in "
                          f"{self.store}).", "help")
