@@ -1,7 +1,9 @@
 """The CLI's front door: help, unknown commands, errors without tracebacks, closed pipes."""
 
+import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -109,3 +111,31 @@ def test_an_import_error_caused_by_an_interrupt_is_reported_as_an_interrupt(monk
     monkeypatch.setattr(cli, "build_parser", plain_import_error)
     with pytest.raises(ImportError, match="nothing"):
         cli.main(["query", "x.mln"])
+
+
+def test_interrupt_a_library_turns_into_an_import_error_is_still_one_line(monkeypatch, capsys):
+    """SIGINT inside numpy's C-extension import surfaced as numpy's ImportError ("Original
+    error was: PyCapsule_Import could not import module 'datetime'") with no KeyboardInterrupt
+    in its chain, and the CLI printed that traceback (seen in a run of the test above)."""
+    import signal
+
+    import mlnplan.cli as cli
+
+    def parser_whose_import_is_interrupted(command=None):
+        lost = False
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)
+        except KeyboardInterrupt:
+            lost = True          # what numpy's C code does: the interrupt becomes another error
+        assert lost
+        raise ImportError("PyCapsule_Import could not import module \"datetime\"")
+
+    previous = signal.getsignal(signal.SIGINT)
+    monkeypatch.setattr(cli, "build_parser", parser_whose_import_is_interrupted)
+    monkeypatch.setattr(cli, "_SIGINT_SEEN", False)
+    try:
+        assert cli._main(["query", "x.mln"]) == 130
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert capsys.readouterr().err == "mlnplan: interrupted\n"

@@ -70,6 +70,18 @@ def build_parser(command: str | None = None):
     return parser
 
 
+_SIGINT_SEEN = False
+
+
+def _raise_interrupt(signum, frame):
+    """SIGINT during a run: KeyboardInterrupt, as Python's own handler, and remembered, for
+    a library that turns it into another error (numpy's import: an ImportError whose cause
+    is lost in its C extension)."""
+    global _SIGINT_SEEN
+    _SIGINT_SEEN = True
+    raise KeyboardInterrupt
+
+
 def _interrupt_behind(exc: BaseException) -> bool:
     """Whether a KeyboardInterrupt is among the causes or contexts of ``exc``."""
     seen = set()
@@ -97,7 +109,7 @@ def main(argv=None) -> int:
 def _main(argv=None) -> int:
     command = None
     try:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGINT, _raise_interrupt)
     except ValueError:  # pragma: no cover - main() called outside the main thread
         pass
     try:
@@ -120,7 +132,7 @@ def _main(argv=None) -> int:
     except ImportError as exc:
         # Ctrl-C inside a library's import can surface as that library's ImportError (numpy
         # turns a KeyboardInterrupt in its C extension's import into one)
-        if not _interrupt_behind(exc):
+        if not (_SIGINT_SEEN or _interrupt_behind(exc)):
             raise
         print(f"mlnplan{' ' + command if command else ''}: interrupted", file=sys.stderr)
         return 130
