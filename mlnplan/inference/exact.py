@@ -264,7 +264,7 @@ def exact_marginals(net, *, queries=None, max_worlds=None) -> Result:
         if is_single_block(comp):
             z, top, num = block_marginals(net, comp, asked)
         else:
-            got = factored_marginals(net, comp, asked, cost=enumeration_cost(comp))
+            got = factored_marginals(net, comp, asked, cost=enumeration_cost(comp), base=base)
             z, top, num = got if got is not None else _component_marginals(net, comp, asked)
         log_z += top + np.log(z)
         for k, v in zip(mine, num / z):

@@ -36,6 +36,10 @@ __all__ = ["factored_marginals"]
 
 #: Rows with more unknown atoms than this are left to enumeration (2^k truth values each).
 MAX_ROW_UNKNOWNS = 12
+#: Below this many cells (worlds x row slots) enumeration is left to do the work: the tables'
+#: fixed Python cost (about a millisecond) is more than a small component's enumeration, and
+#: 10^4 two-atom components (smokers with sparse evidence) took twice as long.
+MIN_ENUMERATION_COST = 1 << 14
 
 
 def _variables(comp):
@@ -134,12 +138,13 @@ def _add_terms(tables, terms, sizes):
             np.add.at(table, tuple(ss[rows].T), vals[rows])
 
 
-def factored_marginals(net, comp, targets, *, cost=None):
+def factored_marginals(net, comp, targets, *, cost=None, base=None):
     """``(z, top, numerators)`` of one component, as
     :func:`mlnplan.inference.exact._component_marginals` returns them, or ``None`` where this
     method does not apply (a ground-formula query, a row with more than
     :data:`MAX_ROW_UNKNOWNS` unknown atoms) or, given ``cost`` (enumeration's estimated work),
-    would not be cheaper.
+    would not be cheaper. ``base``: ``net.evidence`` with NaN as 0 (computed when not given;
+    exact inference passes it once for all components, else the cost is quadratic).
 
     Raises
     ------
@@ -150,8 +155,11 @@ def factored_marginals(net, comp, targets, *, cost=None):
 
     if any(t.atom_id is None for t in targets):
         return None
+    if cost is not None and cost < MIN_ENUMERATION_COST:
+        return None  # a small component: enumerating it costs less than building tables
     sizes, var = _variables(comp)
-    base = np.nan_to_num(net.evidence, nan=0.0)
+    if base is None:  # the evidence with unknown atoms at 0; pass it in for many components
+        base = np.nan_to_num(net.evidence, nan=0.0)
     soft, hard = {}, {}
     offset, violated = 0.0, 0.0
     work = 0
