@@ -320,3 +320,16 @@ def test_never_mind_withdraws_the_open_question(_wn):
     assert r.kind != "learned" and d.state.learned == ()
     assert "My question is open again" in d.turn(":undo").text  # a plan changes no state
     assert d.state.pending.question == "What do you want for breakfast?"
+
+
+def test_a_question_it_cannot_read_is_not_learned_as_an_answer(_wn):
+    from mlnplan.dialogue.manager import Dialogue
+
+    d = Dialogue()
+    d.turn("make a sandwich")
+    assert d.state.pending is not None
+    r = d.turn("is the milk in the fridge?")
+    assert r.kind == "not_understood" and "still waiting for an answer" in r.text
+    assert d.state.learned == () and d.state.pending is not None
+    assert "look in:" in d.turn("where is the milk?").text   # questions it reads: answered
+    assert d.state.pending is not None

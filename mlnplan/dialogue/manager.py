@@ -299,6 +299,12 @@ class Dialogue:
 
     def _instruction(self, state: State, text: str, *, answerable: bool = True):
         if state.pending is not None and answerable:
+            if text.rstrip().endswith("?"):
+                # a question I could not read is no answer of steps or things: learning it
+                # would make "is the milk in the fridge?" a step of the task
+                return state, Reply(f"I did not understand the question {text.strip()!r}. I am "
+                                    f"still waiting for an answer: {state.pending.question} "
+                                    "(or say 'never mind')", "not_understood")
             return self._learn(state, _sentences(text))
         sentences = _sentences(text)
         if len(sentences) > 1:  # one after the other, as if said in turn
