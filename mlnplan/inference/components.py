@@ -191,6 +191,13 @@ def decompose(net, *, linked=()) -> Decomposition:
                          label=label, constant=tuple(constant))
 
 
+def isolated_probability(net, dec: Decomposition) -> np.ndarray:
+    """P(atom = 1) of each of ``dec.isolated`` (atoms no factor reads): its soft-evidence
+    prior, or 1/2. MAP methods report such an atom at its more probable value, 0 on a tie."""
+    p = net.prior[dec.isolated]
+    return np.where(np.isnan(p), 0.5, p)
+
+
 def _split(ids: np.ndarray, label: np.ndarray, n_comp: int) -> list[np.ndarray]:
     out = [np.zeros(0, dtype=np.int64) for _ in range(n_comp)]
     if ids.size == 0:

@@ -41,7 +41,7 @@ import numpy as np
 
 from mlnplan.errors import GroundingError, HardConstraintViolation, TooManyWorldsError
 from mlnplan.inference.block_exact import block_marginals, is_single_block
-from mlnplan.inference.components import decompose
+from mlnplan.inference.components import decompose, isolated_probability
 from mlnplan.inference.factored import factored_marginals
 from mlnplan.inference.result import Result
 from mlnplan.inference.targets import resolve_targets
@@ -227,8 +227,7 @@ def exact_marginals(net, *, queries=None, max_worlds=None) -> Result:
     t0 = time.perf_counter()
     targets, dec, where, base = _prepare(net, queries, max_worlds)
     marg = {}
-    iso_p = dict(zip(dec.isolated.tolist(), np.where(np.isnan(net.prior[dec.isolated]), 0.5,
-                                                     net.prior[dec.isolated]).tolist()))
+    iso_p = dict(zip(dec.isolated.tolist(), isolated_probability(net, dec).tolist()))
     for t, c in zip(targets, where):
         if c == -1:
             marg[t.key] = float(t.value(base[None, :])[0])
@@ -371,8 +370,7 @@ def exact_map(net, *, queries=None, max_worlds=None) -> Result:
             raise HardConstraintViolation("no world satisfies the hard formulas given the evidence")
         world[en.cols] = best_w
         total += best
-    p_iso = np.where(np.isnan(net.prior[dec.isolated]), 0.5, net.prior[dec.isolated])
-    world[dec.isolated] = (p_iso > 0.5).astype(float)
+    world[dec.isolated] = (isolated_probability(net, dec) > 0.5).astype(float)
     values = {t.key: float(t.value(world[None, :])[0]) for t in targets}
     return Result(method="exact-map", marginals=values, map=values, world=world,
                   n_ground_atoms=net.n_atoms, n_ground_factors=net.n_factors,

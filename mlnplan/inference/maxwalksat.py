@@ -377,7 +377,7 @@ def split_components(net, *, linked=(), limit: int | None = None, rng=None):
     values in its evidence, and only the factor rows and blocks of the larger components."""
     from dataclasses import replace
 
-    from mlnplan.inference.components import decompose
+    from mlnplan.inference.components import decompose, isolated_probability
 
     limit = ENUMERATE_WORLDS if limit is None else limit
     dec = decompose(net, linked=linked)
@@ -386,8 +386,7 @@ def split_components(net, *, linked=(), limit: int | None = None, rng=None):
         return 0, net
     evidence = net.evidence.copy()
     # atoms nothing reads: their more probable value (0 on a tie, as exact-map)
-    p = net.prior[dec.isolated]
-    evidence[dec.isolated] = (np.where(np.isnan(p), 0.5, p) > 0.5).astype(float)
+    evidence[dec.isolated] = (isolated_probability(net, dec) > 0.5).astype(float)
     for comp in small:
         ids, values = best_world(net, comp, rng)
         evidence[ids] = values

@@ -35,7 +35,7 @@ import time
 import numpy as np
 
 from mlnplan.errors import HardConstraintViolation, InvalidOptionError, TooManyWorldsError
-from mlnplan.inference.components import decompose
+from mlnplan.inference.components import decompose, isolated_probability
 from mlnplan.inference.maxwalksat import best_world
 from mlnplan.inference.result import Result
 from mlnplan.inference.targets import resolve_targets
@@ -170,8 +170,7 @@ def wcsp_map(net, *, queries=None, time_limit=None) -> Result:
         ids = np.fromiter(assignment.keys(), dtype=np.int64, count=len(assignment))
         world[ids] = np.fromiter(assignment.values(), dtype=float, count=len(assignment))
         solved += 1
-    p_iso = np.where(np.isnan(net.prior[dec.isolated]), 0.5, net.prior[dec.isolated])
-    world[dec.isolated] = (p_iso > 0.5).astype(float)
+    world[dec.isolated] = (isolated_probability(net, dec) > 0.5).astype(float)
     values = {t.key: float(t.value(world[None, :])[0]) for t in targets}
     return Result(method="wcsp", marginals=values, map=values, world=world,
                   n_ground_atoms=net.n_atoms, n_ground_factors=net.n_factors,
