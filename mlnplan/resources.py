@@ -50,7 +50,7 @@ def corpus_path(*parts: str) -> Path:
 
 def cache_root() -> Path:
     """Root of mlnplan's cache: ``$MLNPLAN_CACHE``, ``$XDG_CACHE_HOME/mlnplan`` or
-    ``~/.cache/mlnplan`` (the rule of :func:`mlnplan.taxonomy.wordnet.cache_root`).
+    ``~/.cache/mlnplan`` (also :func:`mlnplan.taxonomy.wordnet.cache_root`).
 
     Example
     -------
@@ -63,3 +63,18 @@ def cache_root() -> Path:
     xdg = os.environ.get("XDG_CACHE_HOME")
     base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
     return base / "mlnplan"
+
+
+def source_fingerprint(prefix: bytes, packages) -> str:
+    """SHA-256 (hex) of ``prefix`` and of the ``.py`` files of mlnplan's ``packages`` (names
+    and contents, in order): the key of a cache whose entries those modules' code gives its
+    meaning, so an entry made by older code is never reused. Reads the files only (importing
+    a package could load what the cache is there to avoid)."""
+    import hashlib
+
+    root = Path(__file__).parent
+    h = hashlib.sha256(prefix)
+    for pkg in packages:
+        for f in sorted((root / pkg).glob("*.py")):
+            h.update(f.name.encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()

@@ -46,16 +46,9 @@ def plan_model(path=None, *, learned: bool = True):
 def _fingerprint(data: bytes) -> str:
     """SHA-256 of the model text and of the code that gives a parsed MLN its meaning (the
     logic and syntax packages), so a pickle of an older parse is never reused."""
-    import hashlib
+    from mlnplan.resources import source_fingerprint
 
-    import mlnplan
-
-    root = Path(mlnplan.__file__).parent   # the files only: importing mlnplan.syntax loads lark
-    h = hashlib.sha256(b"plan-model-cache-v1\0" + data)
-    for pkg in ("logic", "syntax"):
-        for f in sorted((root / pkg).glob("*.py")):
-            h.update(f.name.encode() + b"\0" + f.read_bytes())
-    return h.hexdigest()
+    return source_fingerprint(b"plan-model-cache-v1\0" + data, ("logic", "syntax"))
 
 
 def cached_parse(path):

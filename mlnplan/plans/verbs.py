@@ -33,15 +33,9 @@ _VERBS: dict[str, tuple[str, ...] | None] = {}   # sentence -> verb lemmas of it
 
 
 def _fingerprint() -> str:
-    import hashlib
-    from pathlib import Path
+    from mlnplan.resources import source_fingerprint
 
-    import mlnplan
-
-    h = hashlib.sha256(b"plan-verbs-cache-v1\0")
-    for f in sorted((Path(mlnplan.__file__).parent / "language").glob("*.py")):
-        h.update(f.name.encode() + b"\0" + f.read_bytes())
-    return h.hexdigest()[:24]
+    return source_fingerprint(b"plan-verbs-cache-v1\0", ("language",))[:24]
 
 
 def _parse_verbs(sentence: str, tx) -> tuple[str, ...] | None:

@@ -101,19 +101,16 @@ def lexnames_text() -> str:
 
 
 def cache_root() -> Path:
-    """Root of mlnplan's cache: ``$MLNPLAN_CACHE``, ``$XDG_CACHE_HOME/mlnplan`` or ``~/.cache/mlnplan``.
+    """Root of mlnplan's cache (:func:`mlnplan.resources.cache_root`).
 
     Example
     -------
     >>> isinstance(cache_root(), Path)
     True
     """
-    env = os.environ.get("MLNPLAN_CACHE")
-    if env:
-        return Path(env).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
-    return base / "mlnplan"
+    from mlnplan.resources import cache_root as root
+
+    return root()
 
 
 def nltk_data_dir() -> Path:
