@@ -112,9 +112,22 @@ def test_the_random_networks_exercise_the_factored_path(monkeypatch):
     assert solved >= 10
 
 
-def test_formula_queries_fall_back_to_the_enumeration():
+def test_formula_queries_fall_back_to_the_enumeration(monkeypatch):
+    """A ground-formula query needs the worlds themselves: the summed tables decline it (and
+    the answer is the enumeration's)."""
+    from mlnplan.inference.components import decompose
+    from mlnplan.inference.targets import resolve_targets
+
     rng = np.random.default_rng(1)
     mln, db = _random_net(rng, "!")
     net = ground(mln, db, queries=("p", "h", "g"))
-    r = infer(net, method="exact", queries=("p(A) v g(K)", "p"))
-    assert 0.0 <= r.marginals[next(iter(r.marginals))] <= 1.0
+    targets = resolve_targets(net, ("p(A) v g(K)", "p"))
+    comp = decompose(net, linked=[t.ids for t in targets if t.ids is not None]).components[0]
+    assert exact.factored_marginals(net, comp, targets) is None
+    mine = set(comp.binary.tolist()) | {int(a) for ids, _ in comp.blocks for a in ids}
+    atoms = [t for t in targets if t.atom_id is not None and t.atom_id in mine]
+    assert atoms and exact.factored_marginals(net, comp, atoms) is not None  # atoms: taken
+    both = infer(net, method="exact", queries=("p(A) v g(K)", "p"))
+    monkeypatch.setattr(exact, "factored_marginals", lambda *a, **k: None)
+    slow = infer(net, method="exact", queries=("p(A) v g(K)", "p"))
+    assert both.marginals == pytest.approx(slow.marginals, abs=1e-12)
