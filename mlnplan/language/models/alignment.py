@@ -34,6 +34,7 @@ the released code's maximum-likelihood table or smoothed towards the pooled leng
 from __future__ import annotations
 
 import math
+import operator
 from typing import Sequence
 
 import numpy as np
@@ -47,49 +48,40 @@ __all__ = ["AlignmentModel", "LengthModel"]
 
 NULL = "<NULL>"
 _CHUNK = 64
+#: Training rows are ``(m, l, command id, machine id, weight, instance)``; sorted (stably) by lengths.
+_by_lengths = operator.itemgetter(0, 1)
 
 
 class _Chunk:
     """Pairs of similar English length, padded: ids, masks, lengths, weights, instance ids."""
 
     __slots__ = ("E", "emask", "F", "fmask", "l", "m", "w", "inst", "logw", "segments", "length_ll",
-                 "flat", "A_uniform", "row_key", "seg_starts", "seg_keys")
+                 "flat", "A_uniform", "seg_starts", "seg_keys", "pad")
 
-    def __init__(self, rows, e_ids, f_ids):
+    def __init__(self, rows, E_all, F_all, e_len, f_len):
+        # ``E_all`` / ``F_all``: every distinct command / machine string as a zero-padded id row
+        # (``F_all``'s column 0 is NULL, id 0); a chunk gathers its rows' prefixes of them.
+        ei = np.fromiter((r[2] for r in rows), dtype=np.int64, count=len(rows))
+        fi = np.fromiter((r[3] for r in rows), dtype=np.int64, count=len(rows))
+        self.m = e_len[ei]
+        self.l = f_len[fi]
+        M = int(self.m.max())
+        L1 = int(self.l.max()) + 1
+        self.E = E_all[ei, :M]
+        self.emask = np.arange(M) < self.m[:, None]
+        self.pad = ~self.emask
+        self.F = F_all[fi, :L1]
+        self.fmask = np.arange(L1) <= self.l[:, None]
+        self.w = np.fromiter((r[4] for r in rows), dtype=float, count=len(rows))
+        self.inst = np.fromiter((r[5] for r in rows), dtype=np.int64, count=len(rows))
         n = len(rows)
-        M = max(len(e_ids[r[0]]) for r in rows)
-        L1 = max(len(f_ids[r[1]]) for r in rows) + 1
-        self.E = np.zeros((n, M), dtype=np.int64)
-        self.emask = np.zeros((n, M), dtype=bool)
-        self.F = np.zeros((n, L1), dtype=np.int64)  # column 0 is NULL (id 0)
-        self.fmask = np.zeros((n, L1), dtype=bool)
-        self.fmask[:, 0] = True
-        self.l = np.zeros(n, dtype=np.int64)
-        self.m = np.zeros(n, dtype=np.int64)
-        self.w = np.zeros(n)
-        self.inst = np.zeros(n, dtype=np.int64)
-        for k, (ei, fi, w, inst) in enumerate(rows):
-            e = e_ids[ei]
-            f = f_ids[fi]
-            self.E[k, : len(e)] = e
-            self.emask[k, : len(e)] = True
-            self.F[k, 1 : len(f) + 1] = f
-            self.fmask[k, 1 : len(f) + 1] = True
-            self.l[k] = len(f)
-            self.m[k] = len(e)
-            self.w[k] = w
-            self.inst[k] = inst
         with np.errstate(divide="ignore"):
             self.logw = np.log(self.w)
         # Rows are sorted by (m, l): each (l, m) key is one contiguous segment.
-        self.segments = []
-        start = 0
-        for k in range(1, n + 1):
-            if k == n or self.l[k] != self.l[start] or self.m[k] != self.m[start]:
-                self.segments.append(((int(self.l[start]), int(self.m[start])), start, k))
-                start = k
+        cuts = np.flatnonzero((self.l[1:] != self.l[:-1]) | (self.m[1:] != self.m[:-1])) + 1
+        bounds = [0, *cuts.tolist(), n]
+        self.segments = [((int(self.l[a]), int(self.m[a])), a, b) for a, b in zip(bounds[:-1], bounds[1:])]
         self.length_ll = np.zeros(n)
-        self.row_key = np.zeros(n, dtype=np.int64)
         self.seg_starts = np.array([a for _, a, _ in self.segments], dtype=np.int64)
         self.seg_keys = np.zeros(len(self.segments), dtype=np.int64)
         self.flat = None
@@ -233,15 +225,18 @@ class AlignmentModel(LanguageModel):
                 continue
             e_ids.append([english.setdefault(w, len(english)) for w in inst.tokens])
             ei = len(e_ids) - 1
+            m = len(inst.tokens)
+            floor = self.prune * top
             for fm, w in zip(inst.machines, inst.weights):
-                if w < self.prune * top or w <= self.min_weight:
+                if w < floor or w <= self.min_weight:
                     continue
                 fi = f_seen.get(fm)
                 if fi is None:
                     f_ids.append([machine.setdefault(tok, len(machine)) for tok in fm])
                     fi = f_seen[fm] = len(f_ids) - 1
-                rows.append((ei, fi, float(w), n))
-                triples.append((len(fm), len(inst.tokens), float(w)))
+                w = float(w)
+                rows.append((m, len(fm), ei, fi, w, n))   # sorted by (m, l) below
+                triples.append((len(fm), m, w))
         if not rows:
             raise ModelNotTrainedError("no training pair with positive weight")
         self._e_index = english
@@ -254,8 +249,16 @@ class AlignmentModel(LanguageModel):
         self.length = LengthModel.estimate(triples, alpha=self.length_alpha, tail=self.length_tail,
                                            estimate=self.length_estimate) if self.use_length else None
         self.distortion = {}
-        rows.sort(key=lambda r: (len(e_ids[r[0]]), len(f_ids[r[1]])))
-        chunks = [_Chunk(rows[i : i + _CHUNK], e_ids, f_ids) for i in range(0, len(rows), _CHUNK)]
+        rows.sort(key=_by_lengths)
+        e_len = np.array([len(e) for e in e_ids], dtype=np.int64)
+        f_len = np.array([len(f) for f in f_ids], dtype=np.int64)
+        E_all = np.zeros((len(e_ids), int(e_len.max())), dtype=np.int64)
+        E_all[np.arange(int(e_len.max())) < e_len[:, None]] = np.fromiter(
+            (i for e in e_ids for i in e), dtype=np.int64, count=int(e_len.sum()))
+        F_all = np.zeros((len(f_ids), int(f_len.max()) + 1), dtype=np.int64)
+        F_all[:, 1:][np.arange(int(f_len.max())) < f_len[:, None]] = np.fromiter(
+            (i for f in f_ids for i in f), dtype=np.int64, count=int(f_len.sum()))
+        chunks = [_Chunk(rows[i : i + _CHUNK], E_all, F_all, e_len, f_len) for i in range(0, len(rows), _CHUNK)]
         # Dense distortion table over the (l, m) keys of the data: (keys, max m, max l + 1).
         keys = sorted({key for ch in chunks for key, _, _ in ch.segments})
         self._key_ids = {key: k for k, key in enumerate(keys)}
@@ -267,8 +270,7 @@ class AlignmentModel(LanguageModel):
             self._U[k, :m, : l + 1] = 1.0 / (l + 1)
         self._D = self._U.copy()
         for ch in chunks:
-            for s_i, (key, a, b) in enumerate(ch.segments):
-                ch.row_key[a:b] = self._key_ids[key]
+            for s_i, (key, _, _) in enumerate(ch.segments):
                 ch.seg_keys[s_i] = self._key_ids[key]
         for ch in chunks:
             ch.flat = ch.F[:, None, :] * ve + ch.E[:, :, None]
@@ -280,27 +282,44 @@ class AlignmentModel(LanguageModel):
                     ch.length_ll[a:b] = cache[(l, m)]
         return chunks
 
-    def _alignment_weights(self, ch: _Chunk, use_dist: bool) -> np.ndarray:
+    def _weigh_alignments(self, post: np.ndarray, ch: _Chunk, use_dist: bool) -> None:
+        """Multiply ``post`` (a chunk's t(e_j | f_i)) by the alignment probabilities a(i | j, l, m),
+        in place: uniform, or each (l, m) segment's rows by that key's distortion table."""
         if not use_dist:
-            return ch.A_uniform
+            np.multiply(post, ch.A_uniform, out=post)
+            return
         M, L1 = ch.E.shape[1], ch.F.shape[1]
-        return self._D[:, :M, :L1][ch.row_key]
+        for (_, a, b), k in zip(ch.segments, ch.seg_keys):
+            post[a:b] *= self._D[k, :M, :L1]
 
     def _em_step(self, chunks: list[_Chunk], n_inst: int, *, use_dist: bool):
-        posts = []
-        pair_ll = []
-        for ch in chunks:
-            T = self.t.ravel()[ch.flat]                            # (n, M, L1)
-            P = T * self._alignment_weights(ch, use_dist)
-            Z = P.sum(axis=2)
-            Z[~ch.emask] = 1.0
-            post = P / Z[:, :, None]
-            post[~ch.emask] = 0.0
-            ll = np.log(Z).sum(axis=1) + ch.length_ll
-            posts.append(post)
-            pair_ll.append(ll)
-        # Weights of each pair's expected counts, and the objective.
+        vf, ve = self.t.shape
+        t_flat = self.t.ravel()
+        t_counts = np.zeros(vf * ve)
+        d_counts = np.zeros_like(self._D) if self.learn_distortion else None
+
+        def posterior(ch):
+            """Alignment posteriors of a chunk's words (0 on padding) and each pair's log P(e | f)."""
+            post = t_flat[ch.flat]                                 # (n, M, L1)
+            self._weigh_alignments(post, ch, use_dist)
+            Z = post.sum(axis=2)
+            Z[ch.pad] = 1.0
+            np.divide(post, Z[:, :, None], out=post)
+            post[ch.pad] = 0.0
+            return post, np.log(Z).sum(axis=1) + ch.length_ll
+
+        def count(ch, post, r):
+            np.multiply(post, r[:, None, None], out=post)
+            t_counts[:] += np.bincount(ch.flat.ravel(), weights=post.ravel(), minlength=vf * ve)
+            if self.learn_distortion:
+                M, L1 = post.shape[1], post.shape[2]
+                # Keys are contiguous and distinct within a chunk, so the fancy += is safe.
+                d_counts[ch.seg_keys, :M, :L1] += np.add.reduceat(post, ch.seg_starts, axis=0)
+
         if self.reweight:
+            # The task is latent with prior w: each pair's weight is its posterior, which needs
+            # every chunk's likelihoods first.
+            posts, pair_ll = zip(*(posterior(ch) for ch in chunks))
             best = np.full(n_inst, -np.inf)
             for ch, ll in zip(chunks, pair_ll):
                 np.maximum.at(best, ch.inst, ch.logw + ll)
@@ -310,21 +329,17 @@ class AlignmentModel(LanguageModel):
             used = np.isfinite(best)
             log_norm = np.where(used, best + np.log(np.where(used, norm, 1.0)), 0.0)
             objective = float(log_norm[used].sum())
-            resp = [np.exp(ch.logw + ll - log_norm[ch.inst]) for ch, ll in zip(chunks, pair_ll)]
+            for ch, post, ll in zip(chunks, posts, pair_ll):
+                count(ch, post, np.exp(ch.logw + ll - log_norm[ch.inst]))
         else:
-            objective = float(sum((ch.w * ll).sum() for ch, ll in zip(chunks, pair_ll)))
-            resp = [ch.w for ch in chunks]
+            # Fixed fractional counts: each chunk's counts right after its posteriors.
+            terms = []
+            for ch in chunks:
+                post, ll = posterior(ch)
+                terms.append((ch.w * ll).sum())
+                count(ch, post, ch.w)
+            objective = float(sum(terms))
         objective += self.word_smoothing * float(np.log(self.t).sum())
-        vf, ve = self.t.shape
-        t_counts = np.zeros(vf * ve)
-        d_counts = np.zeros_like(self._D) if self.learn_distortion else None
-        for ch, post, r in zip(chunks, posts, resp):
-            cw = post * r[:, None, None]
-            t_counts += np.bincount(ch.flat.ravel(), weights=cw.ravel(), minlength=vf * ve)
-            if self.learn_distortion:
-                M, L1 = cw.shape[1], cw.shape[2]
-                # Keys are contiguous and distinct within a chunk, so the fancy += is safe.
-                d_counts[ch.seg_keys, :M, :L1] += np.add.reduceat(cw, ch.seg_starts, axis=0)
         return objective, t_counts.reshape(vf, ve), d_counts
 
     def _m_step(self, t_counts: np.ndarray, d_counts, *, update_distortion: bool) -> None:

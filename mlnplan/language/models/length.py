@@ -60,9 +60,12 @@ class LengthModel:
         for l, m, w in triples:
             if w <= 0:
                 continue
-            row = counts.setdefault(int(l), {})
-            row[int(m)] = row.get(int(m), 0.0) + w
-            pooled[int(m)] = pooled.get(int(m), 0.0) + w
+            m = int(m)
+            row = counts.get(l)
+            if row is None:
+                row = counts[int(l)] = {}
+            row[m] = row.get(m, 0.0) + w
+            pooled[m] = pooled.get(m, 0.0) + w
             total += w
             weighted_m += w * m
         mean = weighted_m / total if total > 0 else 10.0
