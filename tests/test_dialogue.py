@@ -333,3 +333,16 @@ def test_a_question_it_cannot_read_is_not_learned_as_an_answer(_wn):
     assert d.state.learned == () and d.state.pending is not None
     assert "look in:" in d.turn("where is the milk?").text   # questions it reads: answered
     assert d.state.pending is not None
+
+
+def test_the_robot_says_the_task_back_in_its_own_words(_wn):
+    # "please make me a sandwich" is asked about as "make you a sandwich" (not "How do I please
+    # make me ..."), and learned under the title without the politeness
+    d = _dialogue("plans/milkshake.json")
+    r = d.turn("Please make me a sandwich.")
+    assert r.kind == "question" and "How do I make you a sandwich?" in r.text
+    assert "please" not in r.text.lower()
+    r = d.turn("Put the bread on the plate. Put the cheese on the bread.")
+    assert r.kind == "learned" and "I now know how to make you a sandwich" in r.text
+    [sheet] = d.state.learned
+    assert sheet.title == "Make me a sandwich."

@@ -565,13 +565,17 @@ def _trim(state: State, keep: int) -> State:
 
 
 def _lower(text: str) -> str:
-    body = " ".join(text.split()).rstrip(".!?")
-    return body[:1].lower() + body[1:]
+    """A task as the robot says it back: "Please make me tea." -> "make you tea"."""
+    from mlnplan.language.phrasing import as_heard
+
+    return as_heard(text)
 
 
 def _title(text: str) -> str:
-    """An instruction as a sheet title: "prepare breakfast" -> "Prepare breakfast."."""
-    body = " ".join(text.split()).rstrip(".!?")
+    """An instruction as a sheet title: "please prepare breakfast" -> "Prepare breakfast."."""
+    from mlnplan.language.phrasing import without_politeness
+
+    body = without_politeness(text)
     return body[:1].upper() + body[1:] + "."
 
 

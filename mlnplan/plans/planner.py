@@ -264,8 +264,9 @@ def _steps(session, raw, mentioned, products=frozenset()) -> tuple[PlanStep, ...
 # -- the entry points --------------------------------------------------------------------------
 def question_for(text: str) -> str:
     """The question that asks for a missing procedure: "How do I prepare breakfast?"."""
-    body = text.strip().rstrip(".!?").strip()
-    return f"How do I {body[:1].lower() + body[1:]}?"
+    from mlnplan.language.phrasing import as_heard
+
+    return f"How do I {as_heard(text)}?"
 
 
 def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) -> Plan:
