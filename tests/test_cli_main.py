@@ -61,7 +61,7 @@ def test_interrupt_at_any_point_of_a_run_is_one_line_and_status_130(tmp_path):
     """Issue 8.11: SIGINT during start-up (`timeout -s INT 0.5 mlnplan query ...`) printed a
     KeyboardInterrupt traceback. Real subprocesses, interrupted while importing, grounding and
     enumerating 2^21 worlds. (The first tens of milliseconds, while Python itself starts and
-    before any mlnplan code runs, are Python's and are not probed.)"""
+    before any mlnplan code runs, are Python's: a signal there is skipped, not judged.)"""
     import signal
     import time
 
@@ -81,6 +81,8 @@ def test_interrupt_at_any_point_of_a_run_is_one_line_and_status_130(tmp_path):
         out, err = proc.communicate(timeout=120)
         if "Traceback" in err and package not in err:
             continue  # landed in Python's own start-up (site, .pth files), before mlnplan runs
+        if proc.returncode == -signal.SIGINT and not err:
+            continue  # landed before Python installed its own handler (a loaded machine)
         assert "Traceback" not in err and "KeyboardInterrupt" not in err, (delay, err)
         if proc.returncode == 0:          # finished before the signal (a fast machine)
             assert "Smokes(1)" in out

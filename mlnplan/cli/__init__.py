@@ -12,8 +12,9 @@ applied here around the command.
 from __future__ import annotations
 
 import os
-import signal
 import sys
+
+import _signal  # built in: nothing to load, so the start-up handler below is in place at once
 
 
 def _interrupted_while_starting(signum, frame):  # pragma: no cover - runs in a subprocess
@@ -37,9 +38,11 @@ if _started_as_command():
     # written are cleaned up, and reports it itself. (An interrupt in the first milliseconds,
     # while Python itself starts, before this module runs, is Python's own.)
     try:
-        signal.signal(signal.SIGINT, _interrupted_while_starting)
+        _signal.signal(_signal.SIGINT, _interrupted_while_starting)
     except ValueError:  # pragma: no cover - not the main thread
         pass
+
+import signal  # noqa: E402 - after the handler, on purpose (it imports enum, functools, ...)
 
 from mlnplan.errors import MLNError  # noqa: E402 - after the handler, on purpose
 
