@@ -149,3 +149,35 @@ def test_frames_without_a_verb_get_the_verb_of_their_sentence(wordnet):
 def test_adding_and_storing_are_known_cores(kb):
     assert plan("Add the tea bags.", kb=kb).task.core == "Adding"
     assert plan("Keep the jam in the cupboard.", kb=kb).task.core == "Storing"
+
+
+def test_a_core_no_sheet_uses_is_known_by_its_name(kb):
+    # with "Clear the table." deleted no sheet clears anything, but the core definitions name
+    # Clearing: the task is asked for, and the answer is annotated with the core, its lead
+    # role taking the direct object
+    from mlnplan.plans import annotate_sheet
+    from mlnplan.plans.evidence import frame_evidence
+    from mlnplan.plans.similarity import default_similarity
+
+    rest = kb.without([i for i, s in enumerate(kb.sheets) if s.frame.core == "Clearing"])
+    assert "Clearing" not in rest.known_cores
+    e, _ = frame_evidence(("Clear-1", "clear"), [("table-3", "table")], rest,
+                          default_similarity())
+    assert "Clearing" in dict(e.domains)["core"]
+    assert not any(a.predicate == "names" and a.args[1] == "Cutting" for a, _ in e.atoms)
+    p = plan("Clear the table.", load_world(EXAMPLES / "clear_table.json"), kb=rest)
+    assert p.status == "unknown_task" and p.task.core == "Clearing"
+    s = annotate_sheet("Clear the table.", ["Put the fruits in the basket."], kb=rest)
+    assert s.frame.core == "Clearing"
+    assert s.frame.role("obj_to_be_cleared").sense == "table.n.02"
+
+
+def test_an_executable_instruction_is_labelled_and_needs_its_lead_role(kb):
+    rest = kb.without([i for i, s in enumerate(kb.sheets) if s.frame.core == "Putting"])
+    p = plan("Put the cup on the table.", kitchen_world(), kb=rest)
+    assert p.status == "planned" and len(p.steps) == 1
+    roles = {b.role: b.concept for b in p.steps[0].bindings}
+    assert roles == {"obj_to_be_put": "cup.n.01", "location": "table.n.02"}
+    # "switch off" is no Cutting although switch_off.v.01 has the lemma "cut"
+    assert plan("Switch off the oven.", kitchen_world(), kb=kb).procedures[0].title == \
+        "Switch off the oven."

@@ -123,6 +123,19 @@ def test_actioncores_file():
         parse_actioncores("core: X\nroles: a\nrequired: b\n")
 
 
+def test_cores_named_by_a_verb():
+    from mlnplan.plans.actioncores import cores_named, gerunds
+
+    cores = load_actioncores()
+    assert "flipping" in gerunds("flip") and "clearing" in gerunds("clear")
+    assert "serving" in gerunds("serve") and "putting" in gerunds("put")
+    assert gerunds("switch_off") == frozenset()
+    assert cores_named(("flip",), cores) == ("Flipping",)
+    assert cores_named(("clear", "unclutter"), cores) == ("Clearing",)
+    assert cores_named(("switch_off",), cores) == ()
+    assert cores_named(("make",), cores) == ()
+
+
 def test_knowledge_base_views_and_additions():
     kb = load_kb()
     assert ("cheese.n.01", "electric_refrigerator.n.01") in kb.storage

@@ -41,6 +41,32 @@ class ActionCore:
         return self.plan is not None
 
 
+def gerunds(lemma: str) -> frozenset[str]:
+    """The -ing forms a one-word verb lemma can take ("flip" -> "flipping", "serve" ->
+    "serving", "clear" -> "clearing"); none for a multiword lemma ("switch_off")."""
+    lemma = lemma.lower()
+    if not lemma.isalpha():
+        return frozenset()
+    out = {lemma + "ing", lemma + lemma[-1] + "ing"}
+    if lemma.endswith("e") and not lemma.endswith("ee"):
+        out.add(lemma[:-1] + "ing")
+    return frozenset(out)
+
+
+def cores_named(lemmas, cores) -> tuple[str, ...]:
+    """The action cores (names in ``cores``) whose name is the -ing form of one of ``lemmas``
+    (an instruction's verb, a verb sense's head word): the core definitions name their action
+    ("flip": Flipping), which holds whether or not any sheet uses the core yet.
+
+    Example
+    -------
+    >>> cores_named(("flip",), ("Putting", "Flipping"))
+    ('Flipping',)
+    """
+    forms = {g for lemma in lemmas for g in gerunds(lemma)}
+    return tuple(c for c in cores if c.lower() in forms)
+
+
 def parse_actioncores(text: str, *, file: str | None = None) -> dict[str, ActionCore]:
     """Read action-core blocks; returns ``{name: ActionCore}`` in file order."""
     out: dict[str, ActionCore] = {}

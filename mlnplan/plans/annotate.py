@@ -18,7 +18,8 @@ from __future__ import annotations
 from mlnplan.plans.sheets import Frame, RoleFiller, Sheet, Step
 
 
-def _frame(task, roles, kb) -> Frame:
+def frame_of(task, roles, kb) -> Frame:
+    """The frame of an action from its part-A ``task`` frame and part-E ``roles``."""
     core = kb.cores.get(task.core)
     out: list[tuple[str, RoleFiller]] = []
     if task.verb_sense and core is not None and "action_verb" in core.roles:
@@ -47,7 +48,7 @@ def annotate_sentence(sentence: str, session) -> tuple[Frame, ...]:
         if task.core != UNKNOWN_CORE:
             senses = {c: s for c, s, _ in task.objects}
             roles = infer_roles(session, task.core, parsed, action, senses)
-            out.append(_frame(task, roles, session.kb))
+            out.append(frame_of(task, roles, session.kb))
     return tuple(out)
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from mlnplan.logic import Database, GroundAtom
+from mlnplan.plans.actioncores import cores_named
 
 UNKNOWN_CORE = "Unknown"
 NO_SHEET = "NoSheet"
@@ -69,11 +70,21 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
     atoms: dict = {}
     seen = {f.role("action_verb").sense for f in kb.all_frames if f.role("action_verb")}
     seen_nouns = {filler.sense for f in kb.all_frames for _, filler in f.objects}
-    cores = tuple(cores or kb.known_cores)
     candidates: dict[str, list[str]] = {}
     vconst, vlemma = verb
     all_v, keep_v = candidate_senses(tx, vlemma, "v", seen)
     candidates[vconst] = keep_v
+    # the cores a verb sense names are candidates even when no sheet uses them (the core
+    # definitions know them): the -ing form of the instruction's verb ("flip": Flipping) or
+    # of the sense's head word ("make" as cook.v.02: Cooking) is the core's name; the
+    # sense's other lemmas do not count ("switch off" as switch_off.v.01, whose lemmas
+    # include "cut", is no Cutting)
+    named = {s: cores_named((vlemma, tx.sense(s).lemmas[0]), kb.cores) for s in keep_v}
+    if cores is None:
+        cores = tuple(kb.known_cores)
+        cores += tuple(c for c in kb.cores if c not in cores
+                       and any(c in n for n in named.values()))
+    cores = tuple(cores)
     for k, s in enumerate(keep_v):
         _add(atoms, "verb_can_mean", (vconst, s))
         _add(atoms, "verb_frequent", (vconst, s), 1.0 / (1 + all_v.index(s)))
@@ -81,6 +92,8 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
             _add(atoms, "verb_seen", (vconst, s))
         for c in cores:
             _add(atoms, "evokes", (s, c), sim.best(s, kb.verb_senses.get(c, ())))
+            if c in named[s]:
+                _add(atoms, "names", (s, c))
     extra = kb.word_senses(sim)
     # the objects of the howto titles whose core the verb can evoke (a sense of the verb is
     # one seen with that core): what a known procedure for this verb is about
@@ -236,6 +249,13 @@ def location_evidence(thing: str, kb, sim, *, excluded=(), nearest=NEAREST):
 NO_ROLE = "NoRole"
 
 
+def lead_role(spec) -> str | None:
+    """The first object role of an action core's definition (``obj_to_be_put`` of Putting,
+    ``obj_to_be_cleared`` of Clearing): what a direct object most often fills, the only role
+    evidence for a core no sheet uses yet, and what a plan of the core cannot do without."""
+    return next((r for r in (spec.roles if spec else ()) if r not in ABSTRACT_ROLES), None)
+
+
 def role_evidence(core, words, kb, sim, relations) -> Evidence:
     """Evidence for labelling the objects of one action with ``core``'s roles.
 
@@ -252,7 +272,14 @@ def role_evidence(core, words, kb, sim, relations) -> Evidence:
         best = max(counts, key=lambda t: (t[0], -roles.index(t[1])), default=(0, None))
         if best[0] > 0:
             first[rel] = best[1]
+    lead = lead_role(spec)
+    # a core no sheet uses yet ("Clear the table." once its sheet is deleted) has no role
+    # statistics: its definition's first object role is then all there is to go by
+    if lead is not None and not any(relations.get((core, r)) for r in roles):
+        _add(atoms, "untaught", (lead,))
     for const, sense, rel in words:
+        if rel == "dobj" and lead is not None:
+            _add(atoms, "lead_role", (const, lead))
         for r in roles:
             _add(atoms, "role_like", (const, r), sim.best(sense, kb.role_fillers.get((core, r), ())))
             if relations.get((core, r), {}).get(rel, 0):

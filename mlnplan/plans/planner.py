@@ -326,9 +326,9 @@ def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) 
                 products |= _products(chosen, kb, sim)
                 products |= {s for s in senses if any(sim.is_a(s, p) for p in products)}
                 _expand(session, chosen, senses, 0, raw, mentioned)
-            elif core is not None and core.executable:
+            elif core is not None and core.executable and (
+                    frame := _direct_frame(session, task, parsed, action)) is not None:
                 probability *= p_none
-                frame = _direct_frame(task, kb)
                 raw.append((parsed.text, frame, 0, False))
             else:
                 return _finish(session, Plan(text, UNKNOWN_TASK, task=task, procedures=procs,
@@ -340,14 +340,20 @@ def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) 
         sim.touched |= touched0
 
 
-def _direct_frame(task, kb):
-    """An executable instruction as its own one-step frame (roles in the core's order)."""
-    from mlnplan.plans.sheets import Frame, RoleFiller
+def _direct_frame(session, task, parsed, action):
+    """An executable instruction as its own one-step frame, roles labelled by part E as for a
+    taught step (:func:`~mlnplan.plans.annotate.frame_of`); ``None`` when it leaves the core's
+    lead role unfilled (a Putting without ``obj_to_be_put``: put what?) — then the task
+    needs a procedure, and the planner asks for one."""
+    from mlnplan.plans.annotate import frame_of
+    from mlnplan.plans.roles import infer_roles
 
-    core = kb.cores[task.core]
-    object_roles = [r for r in core.roles if r not in ev.ABSTRACT_ROLES]
-    roles = tuple((r, RoleFiller(s)) for r, (_, s, _) in zip(object_roles, task.objects))
-    return Frame(task.core, roles)
+    senses = {c: s for c, s, _ in task.objects}
+    frame = frame_of(task, infer_roles(session, task.core, parsed, action, senses), session.kb)
+    lead = ev.lead_role(session.kb.cores.get(task.core))
+    if lead is not None and frame.role(lead) is None:
+        return None
+    return frame
 
 
 def _finish(session, p: Plan, t0) -> Plan:

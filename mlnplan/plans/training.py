@@ -9,7 +9,9 @@ feature computed from *other* sheets is worth:
 * **A** (senses and core): every annotated frame whose sentence our parser reads; the truth is
   the frame's action core and its verb and object senses. Also, once per (core, verb sense),
   the same sentence with *every* sheet using that core left out: the truth is ``Unknown``
-  (what the model must say of a verb no sheet knows), which learns the ``Unknown`` weight;
+  (what the model must say of a verb no sheet knows), which learns the ``Unknown`` weight,
+  unless a sense of the verb names the core (``names``: "flip" and Flipping), which keeps it
+  a candidate known from the core definitions alone, and then the truth stays the core;
 * **B** (procedure): every howto's title as an instruction, once with its sheet among the
   candidates (truth: that sheet), once more with one of its needed objects (seeded) not in
   view (truth: still that sheet — the robot's view is partial, the object is looked for), and
@@ -113,7 +115,10 @@ def _frame_case(sentence, frame, held_out, sim, *, unknown=False):
         evidence, cands = ev.frame_evidence((token.constant, lemma), args, held_out, sim)
         if verb.sense not in cands[token.constant]:
             return None
-        core = ev.UNKNOWN_CORE if unknown else frame.core
+        core = frame.core
+        if unknown and frame.core not in dict(evidence.domains)["core"]:
+            # no sheet uses the core any more, and no sense of the verb names it
+            core = ev.UNKNOWN_CORE
         truth = [GroundAtom("action_core", (token.constant, core)),
                  GroundAtom("verb_sense", (token.constant, verb.sense))]
         fillers = [f.sense for _, f in frame.objects]
