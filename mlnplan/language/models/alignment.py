@@ -42,7 +42,7 @@ import numpy as np
 from mlnplan.errors import InvalidOptionError, ModelNotTrainedError
 from mlnplan.language.models.base import LanguageModel, WeightedCommand
 from mlnplan.language.models.length import LENGTH_ESTIMATES, LengthModel
-from mlnplan.language.models.lexical import lexical_table
+from mlnplan.language.models.lexical import RELATEDNESS, lexical_table, relatedness_function
 
 __all__ = ["AlignmentModel", "LengthModel"]
 
@@ -113,6 +113,10 @@ class AlignmentModel(LanguageModel):
     lexical : float
         Backoff weight for word pairs never seen in training (:mod:`mlnplan.language.models.lexical`);
         0 (the default, the released code's) scores them uniformly.
+    relatedness : {"named", "wordnet"}
+        How the backoff relates an English word to the word a machine word names: only the
+        named word itself (default) or WordNet relatedness
+        (:func:`mlnplan.taxonomy.relatedness.word_relatedness`).
     """
 
     name = ""
@@ -121,7 +125,10 @@ class AlignmentModel(LanguageModel):
                  length_model: bool = False, reweight: bool = False, word_smoothing: float = 0.1,
                  prune: float = 1e-10, length_alpha: float = 1.0, length_tail: float = 0.05,
                  distortion_backoff: float = 0.0, length_estimate: str = "smoothed", min_weight: float = 0.0,
-                 alignment_samples: int = 0, sample_seed: int = 0, lexical: float = 0.0):
+                 alignment_samples: int = 0, sample_seed: int = 0, lexical: float = 0.0,
+                 relatedness: str = "named"):
+        if relatedness not in RELATEDNESS:
+            raise ValueError(f"relatedness must be one of {', '.join(RELATEDNESS)}, not {relatedness!r}")
         if not 0.0 <= lexical < 1.0:
             raise ValueError("lexical must be in [0, 1)")
         if alignment_samples < 0:
@@ -149,6 +156,7 @@ class AlignmentModel(LanguageModel):
         self.alignment_samples = int(alignment_samples)
         self.sample_seed = int(sample_seed)
         self.lexical = float(lexical)
+        self.relatedness = relatedness
         self.english: tuple[str, ...] = ()
         self.machine_words: tuple[str, ...] = (NULL,)
         self.t: np.ndarray | None = None          # (|machine words| incl. NULL, |english|)
@@ -170,6 +178,7 @@ class AlignmentModel(LanguageModel):
             "distortion_backoff": self.distortion_backoff, "length_estimate": self.length_estimate,
             "min_weight": self.min_weight, "alignment_samples": self.alignment_samples,
             "sample_seed": self.sample_seed, "lexical": self.lexical,
+            "relatedness": self.relatedness,
         }
 
     def _check_fixed_options(self, given: dict) -> None:
@@ -433,7 +442,7 @@ class AlignmentModel(LanguageModel):
             by_length.setdefault(len(f), []).append(k)
         if self.lexical > 0:  # words never seen in training back off to the words they name
             js, sub, row_of = lexical_table(self.t, self._e_index, self._f_index, command_tokens, machines,
-                                            self.lexical)
+                                            self.lexical, relatedness_function(self.relatedness))
             rows = lambda machine: [row_of[tok] for tok in machine]  # noqa: E731
         else:
             seen = [(j, self._e_index[w]) for j, w in enumerate(command_tokens) if w in self._e_index]

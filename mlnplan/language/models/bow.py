@@ -39,14 +39,16 @@ class BagOfWords(AlignmentModel):
         Relative weight below which a pair is dropped from training.
     lexical : float
         Backoff for word pairs never seen in training (:mod:`mlnplan.language.models.lexical`).
+    relatedness : {"named", "wordnet"}
+        What the backoff relates an English word to (:mod:`mlnplan.language.models.lexical`).
     """
 
     name = "bow"
 
     def __init__(self, *, iterations: int = 10, reweight: bool = True, word_smoothing: float = 0.1,
-                 prune: float = 1e-10, lexical: float = 0.0, **fixed_options):
+                 prune: float = 1e-10, lexical: float = 0.0, relatedness: str = "named", **fixed_options):
         super().__init__(iterations=iterations, ibm1_iterations=0, learn_distortion=False,
                          length_model=False, reweight=reweight, word_smoothing=word_smoothing,
-                         prune=prune, lexical=lexical)
+                         prune=prune, lexical=lexical, relatedness=relatedness)
         # a saved model passes back every option of the alignment core; others are refused
         self._check_fixed_options(fixed_options)

@@ -59,6 +59,8 @@ class IBMModel2(AlignmentModel):
     lexical : float
         Backoff for word pairs never seen in training (:mod:`mlnplan.language.models.lexical`;
         0, the default: uniform).
+    relatedness : {"named", "wordnet"}
+        What the backoff relates an English word to (:mod:`mlnplan.language.models.lexical`).
     """
 
     name = "ibm2"
@@ -67,12 +69,12 @@ class IBMModel2(AlignmentModel):
                  word_smoothing: float = 0.1, prune: float = 1e-10, length_alpha: float = 1.0,
                  length_tail: float = 0.05, distortion_backoff: float = 0.0, length_estimate: str = "original",
                  min_weight: float = 0.0, alignment_samples: int = 0, sample_seed: int = 0,
-                 lexical: float = 0.0, **fixed_options):
+                 lexical: float = 0.0, relatedness: str = "named", **fixed_options):
         super().__init__(iterations=iterations, ibm1_iterations=ibm1_iterations, learn_distortion=True,
                          length_model=True, reweight=reweight, word_smoothing=word_smoothing,
                          prune=prune, length_alpha=length_alpha, length_tail=length_tail,
                          distortion_backoff=distortion_backoff, length_estimate=length_estimate,
                          min_weight=min_weight, alignment_samples=alignment_samples,
-                         sample_seed=sample_seed, lexical=lexical)
+                         sample_seed=sample_seed, lexical=lexical, relatedness=relatedness)
         # a saved model passes back every option of the alignment core; others are refused
         self._check_fixed_options(fixed_options)

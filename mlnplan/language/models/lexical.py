@@ -24,11 +24,11 @@ Example
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
-__all__ = ["named_word", "lexical_table"]
+__all__ = ["named_word", "lexical_table", "relatedness_function", "RELATEDNESS"]
 
 _PARTS = re.compile(r"[A-Z]?[a-z0-9]+|[A-Z]+(?![a-z])")
 
@@ -39,8 +39,29 @@ def named_word(machine_word: str) -> str:
     return parts[-1].lower() if parts else machine_word.lower()
 
 
+def _named(e: str, word: str) -> float:
+    return 1.0 if e == word else 0.0
+
+
+def relatedness_function(name: str) -> Callable[[str, str], float]:
+    """The relatedness ``(english word, named word) -> [0, 1]`` a backoff of this name uses:
+    ``"named"``, 1 for the named word itself and 0 otherwise; ``"wordnet"``, WordNet
+    relatedness (:func:`mlnplan.taxonomy.relatedness.word_relatedness`, cached)."""
+    if name == "named":
+        return _named
+    if name == "wordnet":
+        from mlnplan.taxonomy.relatedness import word_relatedness
+
+        return word_relatedness
+    raise ValueError(f"relatedness must be one of {', '.join(RELATEDNESS)}, not {name!r}")
+
+
+#: The relatedness measures of the backoff (:func:`relatedness_function`).
+RELATEDNESS: tuple[str, ...] = ("named", "wordnet")
+
+
 def lexical_table(t: np.ndarray, e_index: dict, f_index: dict, tokens: Sequence[str],
-                  machines: Sequence[Sequence[str]], lam: float):
+                  machines: Sequence[Sequence[str]], lam: float, related: Callable[[str, str], float] = _named):
     """The word-probability columns a command needs, with the backoff.
 
     Returns ``(js, table, row_of)``: the command positions scored (all of them),
@@ -67,6 +88,6 @@ def lexical_table(t: np.ndarray, e_index: dict, f_index: dict, tokens: Sequence[
         if e is not None:
             table[: t.shape[0], k] = t[:, e]
         else:
-            table[: t.shape[0], k] = [base + (lam if n == w else 0.0) for n in names]
-        table[t.shape[0]:, k] = [base + (lam if named_word(tok) == w else 0.0) for tok in unseen_f]
+            table[: t.shape[0], k] = [base + lam * related(w, n) for n in names]
+        table[t.shape[0]:, k] = [base + lam * related(w, named_word(tok)) for tok in unseen_f]
     return np.array(js, dtype=np.int64), table, row_of
