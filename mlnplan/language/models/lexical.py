@@ -83,11 +83,22 @@ def lexical_table(t: np.ndarray, e_index: dict, f_index: dict, tokens: Sequence[
     names = [None] * t.shape[0]
     for tok, i in f_index.items():
         names[i] = named_word(tok)
+    # the named words of this call's machine words: a word backs off to the one(s) it is most
+    # related to among them (a graded relatedness would otherwise spread its mass over every
+    # machine word it is faintly related to)
+    candidates = sorted({named_word(tok) for m in machines for tok in m})
     for k, w in enumerate(words):
+        rel = {n: related(w, n) for n in candidates}
+        top = max(rel.values(), default=0.0)
+
+        def backoff(n, w=w, rel=rel, top=top):
+            r = rel[n] if n in rel else related(w, n)
+            return base + (lam * r if r > 0 and r >= top else 0.0)
+
         e = e_index.get(w)
         if e is not None:
             table[: t.shape[0], k] = t[:, e]
         else:
-            table[: t.shape[0], k] = [base + lam * related(w, n) for n in names]
-        table[t.shape[0]:, k] = [base + lam * related(w, named_word(tok)) for tok in unseen_f]
+            table[: t.shape[0], k] = [backoff(n) for n in names]
+        table[t.shape[0]:, k] = [backoff(named_word(tok)) for tok in unseen_f]
     return np.array(js, dtype=np.int64), table, row_of
