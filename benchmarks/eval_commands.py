@@ -51,8 +51,12 @@ RUNS = (("paper", None), ("merged", None))
 #: what one study never saw of the other (words and machine words never seen: the word a machine
 #: word names, ``lexical``; command lengths never seen with a machine length: the smoothed length
 #: model). Fixed before any cross-study run; the in-study leave-one-out cell is run with each.
+#: *wordnet*: the backoff with WordNet relatedness instead of the named word alone (a word backs
+#: off to the machine word(s) it is most related to; ``mlnplan.taxonomy.relatedness``).
 VARIANTS = {"paper": {}, "backoff": {"bow": {"lexical": 0.5},
-                                     "ibm2": {"lexical": 0.5, "length_estimate": "smoothed"}}}
+                                     "ibm2": {"lexical": 0.5, "length_estimate": "smoothed"}},
+            "wordnet": {"bow": {"lexical": 0.5, "relatedness": "wordnet"},
+                        "ibm2": {"lexical": 0.5, "length_estimate": "smoothed", "relatedness": "wordnet"}}}
 
 
 def run_cell(data: str, dataset: str, model: str, weighting: str, train: str | None = None,
@@ -105,28 +109,35 @@ def tables(results: dict, transfer: dict, *, total_seconds: float, jobs: int, we
                          f"{results[(ds, model)]['paper']['seconds']:.1f} |")
     lines += ["", "Chance: " + ", ".join(f"{COLUMN[d]} {c} %" for d, c in CHANCE.items()) + ".", ""]
     if transfer:
-        lines += ["## Cross-study transfer", "",
-                  "Trained on all of one study, tested on every command of the other (its own start "
-                  "state, knowledge base and machine language: the colour and shape names its "
-                  "participants saw), merged protocol; beside it the in-study leave-one-out figure of "
-                  "the test set with the same model (merged protocol). *paper*: the paper's models; "
-                  "*backoff*: the same with backoffs for what the training study never saw (the word a "
-                  "machine word names, the smoothed length model).", "",
-                  "| trained on | tested on | grounding model | model | transfer | in-study LOO | diff | seconds |",
-                  "|---|---|---|---|---|---|---|---|"]
-        for (train, test, model, variant), r in sorted(transfer.items()):
-            t = r["merged"]
-            loo = (results.get((test, model), {}) if variant == "paper"
-                   else transfer.get((test, test, model, variant), {})).get("merged")
-            if train == test:
-                continue
-            loo_text = f"{100 * loo['accuracy']:.2f} %" if loo else "-"
-            diff = f"{100 * (t['accuracy'] - loo['accuracy']):+.2f}" if loo else "-"
-            lines.append(f"| {COLUMN[train]} | {COLUMN[test]} | {MODEL_NAMES[model]} | {variant} | "
-                         f"{100 * t['accuracy']:.2f} % ({t['correct']}/{t['total']}) | {loo_text} | {diff} | "
-                         f"{t['seconds']:.1f} |")
-        lines.append("")
+        lines += transfer_table(results, transfer)
     return "\n".join(lines)
+
+
+def transfer_table(results: dict, transfer: dict) -> list[str]:
+    """The cross-study table (markdown lines): each transfer cell beside the in-study figure."""
+    lines = ["## Cross-study transfer", "",
+             "Trained on all of one study, tested on every command of the other (its own start "
+             "state, knowledge base and machine language: the colour and shape names its "
+             "participants saw), merged protocol; beside it the in-study leave-one-out figure of "
+             "the test set with the same model (merged protocol). *paper*: the paper's models; "
+             "*backoff*: the same with backoffs for what the training study never saw (the word a "
+             "machine word names, the smoothed length model); *wordnet*: the backoff with WordNet "
+             "relatedness (a word backs off to the machine words it is most related to).", "",
+             "| trained on | tested on | grounding model | model | transfer | in-study LOO | diff | seconds |",
+             "|---|---|---|---|---|---|---|---|"]
+    for (train, test, model, variant), r in sorted(transfer.items()):
+        t = r["merged"]
+        loo = (results.get((test, model), {}) if variant == "paper"
+               else transfer.get((test, test, model, variant), {})).get("merged")
+        if train == test:
+            continue
+        loo_text = f"{100 * loo['accuracy']:.2f} %" if loo else "-"
+        diff = f"{100 * (t['accuracy'] - loo['accuracy']):+.2f}" if loo else "-"
+        lines.append(f"| {COLUMN[train]} | {COLUMN[test]} | {MODEL_NAMES[model]} | {variant} | "
+                     f"{100 * t['accuracy']:.2f} % ({t['correct']}/{t['total']}) | {loo_text} | {diff} | "
+                     f"{t['seconds']:.1f} |")
+    lines.append("")
+    return lines
 
 
 def main(argv=None) -> int:
@@ -141,6 +152,8 @@ def main(argv=None) -> int:
                     help="how machine strings list the binding constraints (docs/rewards-eval.md)")
     ap.add_argument("--no-transfer", dest="transfer", action="store_false",
                     help="skip the cross-study cells")
+    ap.add_argument("--transfer-only", action="store_true",
+                    help="run only the cross-study cells (and the in-study cells of their variants)")
     args = ap.parse_args(argv)
 
     from mlnplan.rewards.dataset import resolve_data_root
@@ -150,12 +163,15 @@ def main(argv=None) -> int:
     except Exception as exc:  # a readable message, not a traceback, when the data is absent
         print(f"eval_commands: {exc}", file=sys.stderr)
         return 2
-    cells = [(d, m, None, "paper") for d in args.datasets.split(",") for m in args.models.split(",")]
-    if args.transfer:
+    cells = [] if args.transfer_only else \
+        [(d, m, None, "paper") for d in args.datasets.split(",") for m in args.models.split(",")]
+    if args.transfer or args.transfer_only:
         models = [m for m in ("ibm2", "bow") if m in args.models.split(",")]
         cells += [(test, m, train, v) for train, test in TRANSFER for m in models for v in VARIANTS]
         # the in-study figure of each test set with the backoff model (the paper model's is above)
         cells += [(test, m, test, v) for _, test in TRANSFER for m in models for v in VARIANTS if v != "paper"]
+        if args.transfer_only:  # the paper model's in-study cells of the test sets
+            cells += [(test, m, None, "paper") for _, test in TRANSFER for m in models]
     # Longest cells first so the two workers finish together.
     order = {"ibm2": 0, "action": 1, "bow": 2}
     cells.sort(key=lambda c: (c[2] not in (None, c[0]), order.get(c[1], 3), c[0] != "amt-novel"))
@@ -199,6 +215,8 @@ def main(argv=None) -> int:
                   path=out / "commands_accuracy.png", title="RSS 2015 Tables I and II: leave-one-out accuracy",
                   reference={c: CHANCE[d] / 100 for c, (d, _) in
                              zip(cats, [(d, m) for d in AMT + EXPERT for m in ("bow", "ibm2", "action")])})
+    elif transfer:
+        write_text_atomically(out / "commands_transfer.md", "\n".join(transfer_table(results, transfer)) + "\n")
     print(f"total {total:.0f} s; wrote {out}", file=sys.stderr)
     return 0
 

@@ -3,13 +3,16 @@
 Used by the language models' lexical backoff (:mod:`mlnplan.language.models.lexical`) to relate
 a word a model never saw with the word a machine word names ("beige" with ``roomIsTan``). Two
 words are compared sense by sense, only between senses of the same lexicographer file (a colour
-with a colour, an artifact with an artifact), so a word's unrelated senses do not count. A pair
+with a colour, an artifact with an artifact) and only among each word's three most frequent
+senses per part of speech (WordNet lists senses by frequency), so rare senses do not count
+("go" and "green" are both street names of drugs). A pair
 of senses scores
 
 * 1 when they are one synset (synonyms: "cyan" and "teal"), or when one word is a part of a
   lemma of the other's sense ("blue" in ``blue_green``, a lemma of teal);
-* 1 when one word occurs in the other's definition ("red" in orange's "any of a range of colors
-  between red and yellow");
+* 0.9 when one word occurs in the other's definition ("red" in orange's "any of a range of colors
+  between red and yellow"): related, but less than the word itself or a synonym ("blue" is
+  defined as "between green and violet", and must not name a green room as well as a blue one);
 * else, for nouns, the information content of their lowest common hypernym, intrinsic (from the
   number of its hyponyms, Seco et al. 2004: ``1 - log(hyponyms + 1) / log(N)``, N the number of
   noun synsets): "beige" and "tan" meet at ``light_brown`` (0.88), "red" and "teal" only at
@@ -35,6 +38,8 @@ __all__ = ["word_relatedness"]
 
 _WORD = re.compile(r"[a-z]+")
 _POS = ("n", "a")  # nouns, adjectives (satellites included)
+_SENSES = 3        # a word's most frequent senses per part of speech (WordNet lists them first)
+_GLOSS = 0.9       # a word in the other's definition: related, but less than a synonym
 
 
 def _taxonomy():
@@ -48,7 +53,7 @@ def _senses(word: str) -> tuple:
     tx = _taxonomy()
     out = []
     for pos in _POS:
-        for s in tx.senses(word, pos=pos):
+        for s in tx.senses(word, pos=pos)[:_SENSES]:
             lemma_parts = frozenset(p for lemma in s.lemmas for p in re.split(r"[_\- ]", lemma.lower()) if p)
             gloss = frozenset(_WORD.findall(s.definition.lower()))
             out.append((s.name, s.pos, s.lexname, lemma_parts, gloss))
@@ -86,8 +91,10 @@ def word_relatedness(a: str, b: str) -> float:
         for name_b, pos_b, lex_b, lemmas_b, gloss_b in sb:
             if lex_a != lex_b:
                 continue
-            if name_a == name_b or a in lemmas_b or b in lemmas_a or a in gloss_b or b in gloss_a:
+            if name_a == name_b or a in lemmas_b or b in lemmas_a:
                 return 1.0
+            if a in gloss_b or b in gloss_a:
+                best = max(best, _GLOSS)
             if pos_a == "n" and pos_b == "n":
                 best = max(best, _lcs_ic(name_a, name_b))
     return best
