@@ -203,9 +203,18 @@ def _fit(model: str, train, weighted, model_options):
 
 
 def _predict(fitted, model: str, held: CommandInstance, test: _Test, cache: TaskModelCache, runs,
-             plans: dict, plan_fn) -> list[Prediction]:
-    """One prediction per (protocol, tie-break) run for ``held``'s command in ``test``'s state."""
+             plans: dict, plan_fn, features=None) -> list[Prediction]:
+    """One prediction per (protocol, tie-break) run for ``held``'s command in ``test``'s state;
+    ``features``: ``(learned preference formulas, relatedness)`` of a command-features model."""
     space = cache.space(test.state, test.colours)
+    if features is not None:
+        from mlnplan.rewards.kb import command_predicates, load_task_model
+        from mlnplan.rewards.mentions import command_evidence
+
+        formulas, relatedness = features
+        evidence = command_evidence(held.tokens, cache.state(test.state, test.colours), names=cache.machine_names,
+                                    relatedness=relatedness, predicates=command_predicates(load_task_model(cache.kb)))
+        space = space.with_command(evidence, formulas=formulas)
     ranked_by: dict[str, list] = {}
     out = []
     for protocol, tie_break in runs:
@@ -247,11 +256,15 @@ def _predict(fitted, model: str, held: CommandInstance, test: _Test, cache: Task
 def leave_one_out_runs(instances: Sequence[CommandInstance], model: str, *, runs,
                        cache: TaskModelCache | None = None, novel=None, model_options: dict | None = None,
                        plan_fn: Callable | None = None,
-                       progress: Callable[[int, int], None] | None = None) -> dict[tuple[str, str], list[Prediction]]:
+                       progress: Callable[[int, int], None] | None = None,
+                       features: bool = False) -> dict[tuple[str, str], list[Prediction]]:
     """Leave-one-out predictions under several (protocol, tie-break) runs at once: each fold is
     trained once and each test grounded once per distinct grouping. Arguments as
-    :func:`leave_one_out`; ``runs`` is a sequence of ``(protocol, tie_break or None)``."""
+    :func:`leave_one_out`; ``runs`` is a sequence of ``(protocol, tie_break or None)``;
+    ``features`` as :func:`transfer` (learned in each fold)."""
     runs = _check_runs(model, runs)
+    if features and model == "action":
+        raise DataError("command features combine with a language model (bow, ibm2), not the action baseline")
     cache = cache or TaskModelCache()
     tests = _tests_for(instances, novel)
     n = len(instances)
@@ -264,8 +277,10 @@ def leave_one_out_runs(instances: Sequence[CommandInstance], model: str, *, runs
         train = [x for k, x in enumerate(instances) if k != i]
         fitted = _fit(model, train, None if weighted is None else [w for k, w in enumerate(weighted) if k != i],
                       model_options)
+        learned = _features(train, cache, model_options) if features else None
         for test in tests[i]:
-            for run, pred in zip(runs, _predict(fitted, model, held, test, cache, runs, plans, plan_fn)):
+            for run, pred in zip(runs, _predict(fitted, model, held, test, cache, runs, plans, plan_fn,
+                                                features=learned)):
                 out[run].append(pred)
         if progress is not None:
             progress(i + 1, n)
@@ -305,19 +320,34 @@ def leave_one_out(instances: Sequence[CommandInstance], model: str, *, cache: Ta
     return next(iter(runs.values()))
 
 
+def _features(train, cache: TaskModelCache, model_options) -> tuple:
+    """The command-feature preferences of ``cache.kb`` learned on ``train``, with the
+    relatedness that decides what a word names (the language model's)."""
+    from mlnplan.rewards.features import learn_preferences
+
+    relatedness = (model_options or {}).get("relatedness", "named")
+    return learn_preferences(train, cache, relatedness=relatedness), relatedness
+
+
 def transfer(train: Sequence[CommandInstance], test: Sequence[CommandInstance], model: str, *, runs,
              train_cache: TaskModelCache, test_cache: TaskModelCache, model_options: dict | None = None,
-             plan_fn: Callable | None = None) -> dict[tuple[str, str], list[Prediction]]:
+             plan_fn: Callable | None = None, features: bool = False) -> dict[tuple[str, str], list[Prediction]]:
     """Cross-study predictions: one model trained on ``train`` (its IRL from ``train_cache``)
-    grounds every command of ``test`` in its own start state (hypotheses from ``test_cache``)."""
+    grounds every command of ``test`` in its own start state (hypotheses from ``test_cache``).
+    ``features``: also learn the command-feature preferences of ``train_cache.kb`` on ``train``
+    (:mod:`mlnplan.rewards.features`) and ground each test command with them."""
     runs = _check_runs(model, runs)
+    if features and model == "action":
+        raise DataError("command features combine with a language model (bow, ibm2), not the action baseline")
     weighted = None if model == "action" else training_instances(train, train_cache)
     fitted = _fit(model, list(train), weighted, model_options)
+    learned = _features(list(train), train_cache, model_options) if features else None
     plans: dict = {}
     out: dict[tuple[str, str], list[Prediction]] = {r: [] for r in runs}
     for held, tests in zip(test, _tests_for(test, None)):
         for t in tests:
-            for run, pred in zip(runs, _predict(fitted, model, held, t, test_cache, runs, plans, plan_fn)):
+            for run, pred in zip(runs, _predict(fitted, model, held, t, test_cache, runs, plans, plan_fn,
+                                                features=learned)):
                 out[run].append(pred)
     return out
 
@@ -406,14 +436,17 @@ def evaluate_protocols(data, dataset: str, model: str, *, runs=(("paper", None),
                        train_dataset: str | None = None, weighting: str = "posterior", kb=None,
                        machine_order: str = DEFAULT_MACHINE_ORDER, machine_names: str = "shown",
                        limit: int | None = None, model_options: dict | None = None,
-                       progress: Callable[[int, int], None] | None = None) -> dict[tuple[str, str], EvaluationResult]:
+                       progress: Callable[[int, int], None] | None = None,
+                       features: bool = False) -> dict[tuple[str, str], EvaluationResult]:
     """Accuracy of one cell under several (protocol, tie-break) runs from one pass.
 
     Without ``train_dataset``: leave-one-out on ``dataset`` (Tables I and II). With it:
     cross-study transfer, a model trained on all of ``train_dataset`` (its study's knowledge
     base) grounds every command of ``dataset`` (this study's knowledge base). ``kb`` replaces
     both knowledge bases; ``machine_names`` as :func:`evaluate_commands` (each study its own).
-    Each result's ``seconds`` is the whole pass's.
+    ``features``: each study's knowledge base with the command features
+    (:func:`mlnplan.rewards.features.features_kb`), their weights learned on the training
+    commands (each fold's, in leave-one-out). Each result's ``seconds`` is the whole pass's.
     """
     for d in (dataset, train_dataset):
         if d is not None and d not in DATASETS:
@@ -421,19 +454,29 @@ def evaluate_protocols(data, dataset: str, model: str, *, runs=(("paper", None),
     spec = DATASETS[dataset]
     start = time.perf_counter()
     instances = _instances(data, dataset, limit)
-    cache = TaskModelCache(kb=spec.kb if kb is None else kb, weighting=weighting, machine_order=machine_order,
+
+    def study_kb(s):
+        k = s.kb if kb is None else kb
+        if features:
+            from mlnplan.rewards.features import features_kb
+
+            k = features_kb(k)
+        return k
+
+    cache = TaskModelCache(kb=study_kb(spec), weighting=weighting, machine_order=machine_order,
                            machine_names=_names(spec, machine_names))
     if train_dataset is None:
         novel = load_novel_tests(data) if spec.novel else None
         preds = leave_one_out_runs(instances, model, runs=runs, cache=cache, novel=novel,
-                                   model_options=model_options, progress=progress)
+                                   model_options=model_options, progress=progress, features=features)
     else:
         if spec.novel:
             raise DataError("cross-study transfer tests on a data set's own start states (not amt-novel)")
         train_spec = DATASETS[train_dataset]
-        train_cache = TaskModelCache(kb=train_spec.kb if kb is None else kb, weighting=weighting,
+        train_cache = TaskModelCache(kb=study_kb(train_spec), weighting=weighting,
                                      machine_order=machine_order, machine_names=_names(train_spec, machine_names))
         preds = transfer(_instances(data, train_dataset, None), instances, model, runs=runs,
-                         train_cache=train_cache, test_cache=cache, model_options=model_options)
+                         train_cache=train_cache, test_cache=cache, model_options=model_options,
+                         features=features)
     seconds = time.perf_counter() - start
     return {run: _result(dataset, model, p, seconds) for run, p in preds.items()}

@@ -149,6 +149,7 @@ class HypothesisSpace:
     prior_weights: np.ndarray = field(repr=False)
     grounded_slices: tuple[tuple[str, str, int, int], ...] = field(repr=False)
     network: object = field(repr=False)
+    goal_atoms: tuple = field(default=(), repr=False)  # the goal atoms of each hypothesis
 
     def groups(self, grouping: str = "label") -> dict[str, np.ndarray]:
         """Reward functions (first label seen) to the indices of their hypotheses."""
@@ -159,6 +160,13 @@ class HypothesisSpace:
         if grouping not in GROUPINGS:
             raise ValueError(f"grouping must be one of {', '.join(GROUPINGS)}, not {grouping!r}")
         return _groups(self, grouping)
+
+    def with_command(self, evidence, *, formulas=None) -> "HypothesisSpace":
+        """The same hypotheses, with the network grounded again with a command's evidence (the
+        true atoms of the knowledge base's command predicates, :func:`mlnplan.rewards.mentions.command_evidence`;
+        closed world) and, if given, ``formulas`` as the preferences instead of the knowledge
+        base's (the same formulas with learned weights)."""
+        return _with_command(self, tuple(evidence), None if formulas is None else tuple(formulas))
 
     def posterior(self, weights=None, *, grouping: str = "label", hypotheses: bool = True) -> Posterior:
         """P(m | evidence) and P(reward function | evidence), by exact inference.
@@ -264,7 +272,18 @@ def _space(state: State, path, machine_order: str = DEFAULT_MACHINE_ORDER, machi
         raise DataError("no permissible task in this state (every task is already satisfied?)")
     network = _with_prior(_network(state, path, goals), np.array(weights))
     return HypothesisSpace(state=state, kb=path, hypotheses=tuple(hyps), prior_weights=np.array(weights),
-                           grounded_slices=tuple(slices), network=network)
+                           grounded_slices=tuple(slices), network=network, goal_atoms=tuple(goals))
+
+
+@functools.lru_cache(maxsize=512)
+def _with_command(space: HypothesisSpace, evidence: tuple, formulas) -> HypothesisSpace:
+    if space.state is None:
+        raise DataError("a hypothesis space without a state has no command evidence")
+    network = _with_prior(_network(space.state, space.kb, space.goal_atoms, extra=evidence, formulas=formulas),
+                          space.prior_weights)
+    return HypothesisSpace(state=space.state, kb=space.kb, hypotheses=space.hypotheses,
+                           prior_weights=space.prior_weights, grounded_slices=space.grounded_slices,
+                           network=network, goal_atoms=space.goal_atoms)
 
 
 def _with_prior(net, weights: np.ndarray):
@@ -275,15 +294,16 @@ def _with_prior(net, weights: np.ndarray):
     return add_atom_weights(net, _asks_ids(net, len(weights)), weights)
 
 
-def _network(state: State, path, goals):
+def _network(state: State, path, goals, *, extra=(), formulas=None):
     """The per-state ground network: evidence for the state and goal predicates (closed world:
-    what is not listed is false), the preference formulas, the open block ``asks``."""
+    what is not listed is false) and ``extra`` (a command's evidence), the preference formulas
+    (``formulas`` if given), the open block ``asks``."""
     from mlnplan.grounding import ground
 
     mln = load_task_model(path)
     names = tuple(f"h{k}" for k in range(len(goals)))
-    prefs = preference_formulas(mln)
-    evidence = list(state_atoms(state, state_predicates(mln)).evidence)
+    prefs = preference_formulas(mln) if formulas is None else tuple(formulas)
+    evidence = list(state_atoms(state, state_predicates(mln)).evidence) + list(extra)
     if prefs:  # goal atoms matter only to the formulas that read them
         for k, atoms in enumerate(goals):
             for atom in atoms:
@@ -387,6 +407,7 @@ def clear_cache() -> None:
     _prior.cache_clear()
     _groups.cache_clear()
     _queries.cache_clear()
+    _with_command.cache_clear()
 
 
 __all__ = ["GROUPINGS", "TaskHypothesis", "GroundedPrior", "Posterior", "HypothesisSpace", "hypothesis_space", "space_of",

@@ -12,6 +12,11 @@ predicates' signatures live; its formulas are of two kinds:
   ``-1 asks(h) ^ goalBlockInRoom(h, b, r) ^ agentInRoom(a, r)``. They are grounded with the
   state and the hypotheses as evidence and change the prior (:mod:`mlnplan.rewards.hypotheses`).
 
+A knowledge base may also declare *command predicates* (``lastMentioned(room)``,
+``mentions(block)``, :mod:`mlnplan.rewards.mentions`): over the state's objects, but true or
+false by what the command's words name; a preference over them is grounded with the command's
+evidence (:meth:`~mlnplan.rewards.hypotheses.HypothesisSpace.with_command`).
+
 Example
 -------
 >>> mln = load_task_model("cleanup.mln")
@@ -28,6 +33,7 @@ from pathlib import Path
 
 from mlnplan.errors import GroundingError
 from mlnplan.logic import MLN, Predicate, WeightedFormula
+from mlnplan.rewards.mentions import COMMAND_PREDICATES
 from mlnplan.rewards.world import OBJECT_TYPES, computable
 
 #: The type of the hypothesis constants, and the predicate whose block is the posterior.
@@ -77,9 +83,21 @@ def is_hypothesis_predicate(p: Predicate) -> bool:
     return HYPOTHESIS_TYPE in p.types
 
 
+def is_command_predicate(p: Predicate) -> bool:
+    """Whether ``p`` is a command predicate (:data:`mlnplan.rewards.mentions.COMMAND_PREDICATES`):
+    over the state's objects, its truth comes from the command."""
+    return COMMAND_PREDICATES.get(p.name) == p.types
+
+
 def state_predicates(mln: MLN) -> tuple[Predicate, ...]:
-    """The declared predicates over objects of a state, in declaration order."""
-    return tuple(p for p in mln.predicates if all(t in OBJECT_TYPES for t in p.types))
+    """The declared predicates over objects of a state (not the command predicates), in
+    declaration order."""
+    return tuple(p for p in mln.predicates if all(t in OBJECT_TYPES for t in p.types) and not is_command_predicate(p))
+
+
+def command_predicates(mln: MLN) -> tuple[str, ...]:
+    """The names of the declared command predicates, in declaration order."""
+    return tuple(p.name for p in mln.predicates if is_command_predicate(p))
 
 
 def goal_predicate_for(predicate: str, mln: MLN) -> str | None:
@@ -118,7 +136,10 @@ def _check(mln: MLN, path) -> None:
                 raise GroundingError(f"{path}: {p.name} needs a state predicate {base} with the "
                                      f"argument types {', '.join(p.types[1:])}")
         elif all(t in OBJECT_TYPES for t in p.types):
-            if not computable(p.name):
+            if p.name in COMMAND_PREDICATES and not is_command_predicate(p):
+                raise GroundingError(f"{path}: command predicate {p.name} must be declared as {p.name}("
+                                     f"{', '.join(COMMAND_PREDICATES[p.name])})")
+            if not computable(p.name) and not is_command_predicate(p):
                 raise GroundingError(f"{path}: state predicate {p.name} is declared, but the Cleanup "
                                      "World defines no truth for it")
     if preference_formulas(mln) and not any(p.name == ASKS for p in mln.predicates):
@@ -126,4 +147,4 @@ def _check(mln: MLN, path) -> None:
 
 
 __all__ = ["HYPOTHESIS_TYPE", "ASKS", "DEFAULT_KB", "resolve_kb", "load_task_model", "is_hypothesis_predicate",
-           "state_predicates", "goal_predicate_for", "lifted_task_formulas", "preference_formulas"]
+           "state_predicates", "command_predicates", "is_command_predicate", "goal_predicate_for", "lifted_task_formulas", "preference_formulas"]

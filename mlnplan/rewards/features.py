@@ -1,0 +1,79 @@
+"""Learning the weights of command-feature preferences with the engine's learner.
+
+A knowledge base with command predicates (``kb/cleanup_mentions.mln``: the task knowledge base
+plus ``kb/command_features.mln``) has preference formulas such as
+``w asks(h) ^ goalBlockInRoom(h, b, r) ^ mentions(b)``. :func:`learn_preferences` fits their
+weights by :func:`mlnplan.learning.learn` (discriminative, ``cll``, query ``asks``) on training
+commands: one database per command, with the start state, one hypothesis constant per permissible
+grounded task (its goal atoms as evidence), the command's evidence
+(:func:`mlnplan.rewards.mentions.command_evidence`) and ``asks`` true for the task the
+demonstration's IRL posterior makes most probable — the commands' labels are never read. The
+learned formulas then ground with each test command's evidence next to the language model's
+weights (:meth:`mlnplan.rewards.hypotheses.HypothesisSpace.with_command`): a product of the
+language model and a discriminative model of the task given what the command names.
+
+Example
+-------
+>>> from mlnplan.rewards.kb import load_task_model, preference_formulas
+>>> len(preference_formulas(load_task_model("cleanup_mentions.mln")))
+3
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from mlnplan.logic import Database, GroundAtom
+from mlnplan.rewards.kb import (ASKS, HYPOTHESIS_TYPE, command_predicates, goal_predicate_for, load_task_model,
+                                preference_formulas, state_predicates)
+from mlnplan.rewards.mentions import command_evidence
+from mlnplan.rewards.world import OBJECT_TYPES, state_atoms
+
+__all__ = ["features_kb", "learn_preferences", "training_database"]
+
+
+def features_kb(kb: str) -> str:
+    """The bundled knowledge base with the command features of a bundled task knowledge base
+    (``"cleanup.mln"`` -> ``"cleanup_mentions.mln"``)."""
+    return kb[: -len(".mln")] + "_mentions.mln" if kb.endswith(".mln") else kb + "_mentions"
+
+
+def training_database(space, tokens: Sequence[str], posterior, *, names=(), relatedness: str = "wordnet") -> Database:
+    """The training database of one command (module docstring): ``space`` the start state's
+    hypotheses, ``posterior`` the IRL posterior ``[(hypothesis, P(m | s, b))]``."""
+    mln = load_task_model(space.kb)
+    by_goal: dict[str, float] = {}
+    for h, w in posterior:
+        by_goal[h.goal] = by_goal.get(h.goal, 0.0) + w
+    goals: dict[str, tuple] = {}
+    for h, atoms in zip(space.hypotheses, space.goal_atoms):
+        goals.setdefault(h.goal, atoms)
+    best = max(goals, key=lambda g: (by_goal.get(g, 0.0), g))
+    names_h = tuple(f"t{k}" for k in range(len(goals)))
+    evidence = list(state_atoms(space.state, state_predicates(mln)).evidence)
+    for name, (goal, atoms) in zip(names_h, goals.items()):
+        evidence.append((GroundAtom(ASKS, (name,)), 1.0 if goal == best else 0.0))
+        for atom in atoms:
+            gp = goal_predicate_for(atom.predicate, mln)
+            if gp is not None:
+                evidence.append((GroundAtom(gp, (name, *(t.name for t in atom.args))), 1.0))
+    evidence += command_evidence(tokens, space.state, names=names, relatedness=relatedness,
+                                 predicates=command_predicates(mln))
+    objects = space.state.objects()
+    return Database(evidence=tuple(evidence),
+                    domains=tuple((t, objects[t]) for t in OBJECT_TYPES) + ((HYPOTHESIS_TYPE, names_h),))
+
+
+def learn_preferences(instances, cache, *, relatedness: str = "wordnet", prior_stdev: float = 2.0):
+    """The preference formulas of ``cache.kb`` with weights learned on ``instances``
+    (:class:`~mlnplan.rewards.dataset.CommandInstance`; module docstring). ``prior_stdev``: the
+    Gaussian prior of the learner on each weight."""
+    from mlnplan.learning import learn
+
+    mln = load_task_model(cache.kb)
+    prefs = preference_formulas(mln)
+    dbs = [training_database(cache.space(inst.start, inst.colours), inst.tokens,
+                             cache.posterior(inst.states, inst.actions, inst.colours),
+                             names=cache.machine_names, relatedness=relatedness) for inst in instances]
+    learned = learn(mln.with_formulas(prefs), dbs, method="cll", queries=(ASKS,), prior_stdev=prior_stdev)
+    return tuple(learned.formulas)
