@@ -57,6 +57,11 @@ VARIANTS = {"paper": {}, "backoff": {"bow": {"lexical": 0.5},
                                      "ibm2": {"lexical": 0.5, "length_estimate": "smoothed"}},
             "wordnet": {"bow": {"lexical": 0.5, "relatedness": "wordnet"},
                         "ibm2": {"lexical": 0.5, "length_estimate": "smoothed", "relatedness": "wordnet"}}}
+#: *features*: the *wordnet* model with the command features of ``kb/command_features.mln`` (the
+#: room named last, the blocks named), their weights learned on the training commands by the
+#: engine (``mlnplan.rewards.features``).
+VARIANTS["features"] = VARIANTS["wordnet"]
+FEATURES = {"features"}
 
 
 def run_cell(data: str, dataset: str, model: str, weighting: str, train: str | None = None,
@@ -66,7 +71,8 @@ def run_cell(data: str, dataset: str, model: str, weighting: str, train: str | N
 
     options = VARIANTS[variant].get(model) or None
     results = evaluate_protocols(data, dataset, model, runs=RUNS, train_dataset=train, weighting=weighting,
-                                 machine_order=machine_order, model_options=options)
+                                 machine_order=machine_order, model_options=options,
+                                 features=variant in FEATURES)
     out = {}
     for (protocol, _), r in results.items():
         j = r.to_json()
@@ -122,7 +128,9 @@ def transfer_table(results: dict, transfer: dict) -> list[str]:
              "the test set with the same model (merged protocol). *paper*: the paper's models; "
              "*backoff*: the same with backoffs for what the training study never saw (the word a "
              "machine word names, the smoothed length model); *wordnet*: the backoff with WordNet "
-             "relatedness (a word backs off to the machine words it is most related to).", "",
+             "relatedness (a word backs off to the machine words it is most related to); *features*: "
+             "*wordnet* with the command features (the room named last, the blocks named) whose "
+             "weights the engine learns on the training study.", "",
              "| trained on | tested on | grounding model | model | transfer | in-study LOO | diff | seconds |",
              "|---|---|---|---|---|---|---|---|"]
     for (train, test, model, variant), r in sorted(transfer.items()):
