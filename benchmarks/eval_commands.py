@@ -161,7 +161,12 @@ def main(argv=None) -> int:
     ap.add_argument("--no-transfer", dest="transfer", action="store_false",
                     help="skip the cross-study cells")
     ap.add_argument("--transfer-only", action="store_true",
-                    help="run only the cross-study cells (and the in-study cells of their variants)")
+                    help="run only the cross-study cells and the in-study cells of --in-study")
+    ap.add_argument("--in-study", default="backoff,wordnet",
+                    help="variants whose in-study leave-one-out cell of each test set is run beside the "
+                         "cross-study cells (default backoff,wordnet; 'features' learns its weights in every "
+                         "fold, about 10 s each; 'paper' only matters with --transfer-only, the 15 cells "
+                         "hold it otherwise)")
     args = ap.parse_args(argv)
 
     from mlnplan.rewards.dataset import resolve_data_root
@@ -176,9 +181,13 @@ def main(argv=None) -> int:
     if args.transfer or args.transfer_only:
         models = [m for m in ("ibm2", "bow") if m in args.models.split(",")]
         cells += [(test, m, train, v) for train, test in TRANSFER for m in models for v in VARIANTS]
-        # the in-study figure of each test set with the backoff model (the paper model's is above)
-        cells += [(test, m, test, v) for _, test in TRANSFER for m in models for v in VARIANTS if v != "paper"]
-        if args.transfer_only:  # the paper model's in-study cells of the test sets
+        # the in-study figure of each test set with the variant models (the paper model's is above)
+        in_study = [v for v in args.in_study.split(",") if v]
+        unknown = sorted(set(in_study) - set(VARIANTS))
+        if unknown:
+            ap.error(f"--in-study: unknown variant(s) {', '.join(unknown)}; known: {', '.join(VARIANTS)}")
+        cells += [(test, m, test, v) for _, test in TRANSFER for m in models for v in in_study if v != "paper"]
+        if args.transfer_only and "paper" in in_study:  # the paper model's in-study cells of the test sets
             cells += [(test, m, None, "paper") for _, test in TRANSFER for m in models]
     # Longest cells first so the two workers finish together.
     order = {"ibm2": 0, "action": 1, "bow": 2}

@@ -240,7 +240,7 @@ def test_amt_layout_walls():
 
 
 @pytest.mark.parametrize("module", ["world", "kb", "grounding", "evaluate", "planner", "behaviour", "tasks",
-                                    "hypotheses", "irl", "render", "partial_vi"])
+                                    "hypotheses", "irl", "render", "partial_vi", "mentions", "features"])
 def test_docstring_examples(module):
     import doctest
     import importlib

@@ -271,13 +271,18 @@ def leave_one_out_runs(instances: Sequence[CommandInstance], model: str, *, runs
     if n < 2:
         raise DataError("leave-one-out needs at least two instances")
     weighted = None if model == "action" else training_instances(instances, cache)
+    if features:
+        from mlnplan.rewards.features import training_databases
+
+        dbs = training_databases(instances, cache, relatedness=_relatedness(model_options))
     plans: dict = {}
     out: dict[tuple[str, str], list[Prediction]] = {r: [] for r in runs}
     for i, held in enumerate(instances):
         train = [x for k, x in enumerate(instances) if k != i]
         fitted = _fit(model, train, None if weighted is None else [w for k, w in enumerate(weighted) if k != i],
                       model_options)
-        learned = _features(train, cache, model_options) if features else None
+        learned = _features(train, cache, model_options, [d for k, d in enumerate(dbs) if k != i]) \
+            if features else None
         for test in tests[i]:
             for run, pred in zip(runs, _predict(fitted, model, held, test, cache, runs, plans, plan_fn,
                                                 features=learned)):
@@ -320,13 +325,18 @@ def leave_one_out(instances: Sequence[CommandInstance], model: str, *, cache: Ta
     return next(iter(runs.values()))
 
 
-def _features(train, cache: TaskModelCache, model_options) -> tuple:
-    """The command-feature preferences of ``cache.kb`` learned on ``train``, with the
-    relatedness that decides what a word names (the language model's)."""
+def _features(train, cache: TaskModelCache, model_options, databases=None) -> tuple:
+    """The command-feature preferences of ``cache.kb`` learned on ``train`` (their training
+    databases if built), with the relatedness that decides what a word names (the language
+    model's)."""
     from mlnplan.rewards.features import learn_preferences
 
-    relatedness = (model_options or {}).get("relatedness", "named")
-    return learn_preferences(train, cache, relatedness=relatedness), relatedness
+    relatedness = _relatedness(model_options)
+    return learn_preferences(train, cache, relatedness=relatedness, databases=databases), relatedness
+
+
+def _relatedness(model_options) -> str:
+    return (model_options or {}).get("relatedness", "named")
 
 
 def transfer(train: Sequence[CommandInstance], test: Sequence[CommandInstance], model: str, *, runs,

@@ -29,7 +29,7 @@ from mlnplan.rewards.kb import (ASKS, HYPOTHESIS_TYPE, command_predicates, goal_
 from mlnplan.rewards.mentions import command_evidence
 from mlnplan.rewards.world import OBJECT_TYPES, state_atoms
 
-__all__ = ["features_kb", "learn_preferences", "training_database"]
+__all__ = ["features_kb", "learn_preferences", "training_database", "training_databases"]
 
 
 def features_kb(kb: str) -> str:
@@ -64,16 +64,23 @@ def training_database(space, tokens: Sequence[str], posterior, *, names=(), rela
                     domains=tuple((t, objects[t]) for t in OBJECT_TYPES) + ((HYPOTHESIS_TYPE, names_h),))
 
 
-def learn_preferences(instances, cache, *, relatedness: str = "wordnet", prior_stdev: float = 2.0):
+def training_databases(instances, cache, *, relatedness: str = "wordnet") -> list[Database]:
+    """One training database per instance (:func:`training_database`, IRL through ``cache``)."""
+    return [training_database(cache.space(inst.start, inst.colours), inst.tokens,
+                              cache.posterior(inst.states, inst.actions, inst.colours),
+                              names=cache.machine_names, relatedness=relatedness) for inst in instances]
+
+
+def learn_preferences(instances, cache, *, relatedness: str = "wordnet", prior_stdev: float = 2.0,
+                      databases=None):
     """The preference formulas of ``cache.kb`` with weights learned on ``instances``
     (:class:`~mlnplan.rewards.dataset.CommandInstance`; module docstring). ``prior_stdev``: the
-    Gaussian prior of the learner on each weight."""
+    Gaussian prior of the learner on each weight; ``databases``: the instances' training
+    databases, if already built (:func:`training_databases`; leave-one-out reuses them)."""
     from mlnplan.learning import learn
 
     mln = load_task_model(cache.kb)
     prefs = preference_formulas(mln)
-    dbs = [training_database(cache.space(inst.start, inst.colours), inst.tokens,
-                             cache.posterior(inst.states, inst.actions, inst.colours),
-                             names=cache.machine_names, relatedness=relatedness) for inst in instances]
+    dbs = training_databases(instances, cache, relatedness=relatedness) if databases is None else list(databases)
     learned = learn(mln.with_formulas(prefs), dbs, method="cll", queries=(ASKS,), prior_stdev=prior_stdev)
     return tuple(learned.formulas)
