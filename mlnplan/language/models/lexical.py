@@ -15,6 +15,12 @@ too: a factor that is the same for every candidate that names none of them). Pai
 trained ``t(e | f)``; within one study (leave-one-out) almost every pair is seen, so the
 backoff only matters across studies.
 
+With ``relatedness="wordnet"`` the indicator ``[e is the word f names]`` becomes WordNet
+relatedness ``r(e, n_f)`` in [0, 1] (:func:`mlnplan.taxonomy.relatedness.word_relatedness`:
+"beige" and "tan", "green" and "teal"), and a word backs off only to the machine word(s) it is
+most related to among the machine words of the call: ``λ r [r = max]``. With the default
+``"named"`` (r is the indicator) this is the formula above.
+
 Example
 -------
 >>> named_word("roomIsOrange"), named_word("shapeStar"), named_word("agentInRoom"), named_word("room")
