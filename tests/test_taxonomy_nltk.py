@@ -137,3 +137,16 @@ def test_tagged_counts_equal_nltks(both):
             expected = sum(lem.count() for f in tx.lemmas(w, pos=p) for s in wn.synsets(f, p)
                            for lem in s.lemmas() if lem.name().lower() == f)
             assert tx.tagged_count(w, pos=p) == expected, (w, p)
+
+
+def test_antonyms_equal_nltks_lemma_antonyms(both):
+    # every synset with an antonym in the sample (about 1 in 15), and a few known pairs
+    wn, tx, synsets = both
+    checked = 0
+    for s in synsets:
+        expected = tuple(sorted({a.synset().name() for lem in s.lemmas() for a in lem.antonyms()}))
+        assert tx.antonyms(s.name()) == expected, s.name()
+        checked += bool(expected)
+    assert checked > 50
+    assert tx.antonyms("switch_on.v.01") == ("switch_off.v.01",)
+    assert tx.antonyms("empty.a.01") == ("full.a.01",)

@@ -12,6 +12,8 @@ nltk's ``WordNetCorpusReader`` (nltk 3.10), so that the index answers as nltk do
 * a definition is the gloss with its quoted examples removed and ``"; "`` stripped at both ends;
 * only semantic pointers (source/target ``0000``) give hypernyms (``@``, ``@i``) and hyponyms
   (``~``, ``~i``); duplicates are dropped;
+* antonyms (``!``) are lexical pointers between lemmas; a synset's antonyms are the synsets of
+  its lemmas' antonyms (nltk: ``{a.synset() for l in s.lemmas() for a in l.antonyms()}``);
 * a lemma's tagged-sense count is looked up in ``cntlist.rev`` by its sense key
   (``lemma%ss_type:lex_filenum:lex_id:head_word:head_id``, lower case).
 
@@ -57,6 +59,8 @@ class ParsedWordNet:
         Direct hypernyms then instance hypernyms, each group sorted by name.
     hypo_ptr, hypo_idx
         Direct hyponyms then instance hyponyms, each group sorted by name.
+    anto_ptr, anto_idx
+        The synsets of the antonyms of the synset's lemmas, sorted by name.
     min_depth, max_depth : list of int
         Shortest and longest hypernym path to a root (nltk's ``min_depth``/``max_depth``).
     words : list of str
@@ -81,6 +85,8 @@ class ParsedWordNet:
     hyper_idx: list
     hypo_ptr: list
     hypo_idx: list
+    anto_ptr: list
+    anto_idx: list
     min_depth: list
     max_depth: list
     words: list
@@ -139,7 +145,7 @@ def _read_data(files, suffix: str, where: str):
             pointers: dict[str, list[tuple[str, int]]] = {}
             for j in range(i + 1, i + 1 + 4 * n_pointers, 4):
                 symbol = t[j]
-                if symbol in keep and t[j + 3] == "0000":
+                if (symbol in keep and t[j + 3] == "0000") or symbol == "!":
                     pointers.setdefault(symbol, []).append((t[j + 2], int(t[j + 1])))
         except (IndexError, ValueError) as exc:
             raise WordNetNotFoundError(f"{where}/data.{suffix}:{lineno}: not a WordNet data line ({exc})") from exc
@@ -228,7 +234,8 @@ def parse_database(files, *, lexnames: tuple[str, ...]) -> ParsedWordNet:
         if not found:
             return []
         try:
-            return sorted({ident[t] for t in found})
+            # a pointer names its target's file: "s" (a satellite) is in data.adj
+            return sorted({ident[("a" if p == "s" else p, off)] for p, off in found})
         except KeyError as exc:
             raise WordNetNotFoundError(f"{where}: synset {rec[0]:08d} points to a missing synset {exc}") from exc
 
@@ -236,6 +243,7 @@ def parse_database(files, *, lexnames: tuple[str, ...]) -> ParsedWordNet:
     pos, lexfile, offsets, definitions = [], [], [], []
     lemma_ptr, lemma_names, lemma_counts = [0], [], []
     hyper_ptr, hyper_idx, hypo_ptr, hypo_idx = [0], [], [0], []
+    anto_ptr, anto_idx = [0], []
     for _, key in keyed:
         rec = records[key]
         offset, lex, ss_type, lemmas, _, definition = rec
@@ -257,6 +265,8 @@ def parse_database(files, *, lexnames: tuple[str, ...]) -> ParsedWordNet:
         hyper_ptr.append(len(hyper_idx))
         hypo_idx.extend(targets(rec, "~") + targets(rec, "~i"))
         hypo_ptr.append(len(hypo_idx))
+        anto_idx.extend(targets(rec, "!"))
+        anto_ptr.append(len(anto_idx))
 
     min_depth, max_depth = _depths(names, hyper_ptr, hyper_idx, where)
 
@@ -280,7 +290,7 @@ def parse_database(files, *, lexnames: tuple[str, ...]) -> ParsedWordNet:
         names=names, pos=pos, lexfile=lexfile, offsets=offsets, definitions=definitions,
         lemma_ptr=lemma_ptr, lemma_names=lemma_names, lemma_counts=lemma_counts,
         hyper_ptr=hyper_ptr, hyper_idx=hyper_idx, hypo_ptr=hypo_ptr, hypo_idx=hypo_idx,
-        min_depth=min_depth, max_depth=max_depth, words=words, word_ptr=word_ptr,
+        anto_ptr=anto_ptr, anto_idx=anto_idx, min_depth=min_depth, max_depth=max_depth, words=words, word_ptr=word_ptr,
         word_idx=word_idx, exceptions=exceptions, lexnames=lexnames,
     )
 

@@ -23,6 +23,7 @@ and, per section, its type and byte range. Sections, for ``N`` synsets, ``L`` le
 ``max_depth``       i16 [N]    longest hypernym path to a root
 ``hyper_ptr/_idx``  i32 CSR    hypernyms, then instance hypernyms (each sorted by name)
 ``hypo_ptr/_idx``   i32 CSR    hyponyms, then instance hyponyms
+``anto_ptr/_idx``   i32 CSR    antonyms (the synsets of the lemmas' antonyms, sorted by name)
 ``lemma_ptr``       i32 [N+1]  synset ``i``'s lemma senses
 ``lemma_count``     i32 [L]    tagged-sense count of each lemma sense
 ``word_ptr_<p>``    i32 [W+1]  per part of speech ``p`` in ``nvasr``: word ``k``'s synsets are
@@ -62,7 +63,7 @@ from mlnplan.errors import WordNetNotFoundError
 log = logging.getLogger(__name__)
 
 #: Bump when the layout or the meaning of a section changes: old files are then rebuilt.
-FORMAT = 2
+FORMAT = 3
 MAGIC = b"MLNPWNIX"
 POS_LETTERS = "nvasr"
 _ALIGN = 8
@@ -144,6 +145,8 @@ def _sections_of(parsed) -> dict[str, tuple[str, bytes]]:
         "hyper_idx": ints(parsed.hyper_idx),
         "hypo_ptr": ints(parsed.hypo_ptr),
         "hypo_idx": ints(parsed.hypo_idx),
+        "anto_ptr": ints(parsed.anto_ptr),
+        "anto_idx": ints(parsed.anto_idx),
         "lemma_ptr": ints(parsed.lemma_ptr),
         "lemma_count": ints(parsed.lemma_counts),
     })
@@ -368,6 +371,8 @@ class WordNetIndex:
         self.hyper_idx = self._ints("hyper_idx")
         self.hypo_ptr = self._ints("hypo_ptr")
         self.hypo_idx = self._ints("hypo_idx")
+        self.anto_ptr = self._ints("anto_ptr")
+        self.anto_idx = self._ints("anto_idx")
         self.min_depth = self._ints("min_depth")
         self.max_depth = self._ints("max_depth")
         self.lemma_ptr = self._ints("lemma_ptr")
@@ -433,6 +438,10 @@ class WordNetIndex:
 
     def hyponyms(self, i: int) -> list[int]:
         return self.hypo_idx[self.hypo_ptr[i]:self.hypo_ptr[i + 1]].tolist()
+
+    def antonyms(self, i: int) -> list[int]:
+        """Synsets of the antonyms of synset ``i``'s lemmas, in name order."""
+        return self.anto_idx[self.anto_ptr[i]:self.anto_ptr[i + 1]].tolist()
 
     # -- words --------------------------------------------------------------------------------
     def word_row(self, word: str) -> int:

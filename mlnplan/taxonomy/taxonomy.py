@@ -291,6 +291,12 @@ class Taxonomy:
         self.touched |= out
         return out
 
+    def antonyms(self, name: str) -> tuple[str, ...]:
+        """Synsets whose lemmas are antonyms of ``name``'s (``switch_on.v.01`` ->
+        ``switch_off.v.01``), in name order."""
+        names = self.index.names
+        return tuple(names[a] for a in self.index.antonyms(self._id(name)))
+
     def is_a(self, name: str, concept: str) -> bool:
         """True when ``concept`` is ``name`` or one of its hypernyms."""
         c = self._id(concept)
