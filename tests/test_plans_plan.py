@@ -181,3 +181,18 @@ def test_an_executable_instruction_is_labelled_and_needs_its_lead_role(kb):
     # "switch off" is no Cutting although switch_off.v.01 has the lemma "cut"
     assert plan("Switch off the oven.", kitchen_world(), kb=kb).procedures[0].title == \
         "Switch off the oven."
+
+
+def test_a_verb_never_evokes_the_core_of_its_antonym(wordnet):
+    # without its own sheet, "Switch on the mixer" came out as "Turn off the mixer." (switch on
+    # and switch off are siblings in WordNet): the opposite action. Now the robot asks.
+    from mlnplan.plans import plan
+    from mlnplan.plans.knowledge import default_kb
+
+    kb = default_kb()
+    kb = kb.without([i for i, s in enumerate(kb.sheets) if s.title.startswith("Switch on the mixer")])
+    p = plan("Switch on the mixer", kb=kb)
+    assert p.status == "unknown_task" and p.question
+    assert all(x.title != "Turn off the mixer." for x in p.procedures if x.probability > 0.5)
+    q = plan("Switch on the mixer")                      # with its sheet: planned as before
+    assert q.planned and q.task.core == "Starting"

@@ -90,8 +90,12 @@ def frame_evidence(verb, args, kb, sim, *, cores=None) -> tuple[Evidence, dict]:
         _add(atoms, "verb_frequent", (vconst, s), 1.0 / (1 + all_v.index(s)))
         if s in seen:
             _add(atoms, "verb_seen", (vconst, s))
+        # a verb's antonym is close in the taxonomy ("switch on" and "switch off" are
+        # siblings) but means the opposite: it evokes nothing
+        opposite = set(tx.antonyms(s))
         for c in cores:
-            _add(atoms, "evokes", (s, c), sim.best(s, kb.verb_senses.get(c, ())))
+            _add(atoms, "evokes", (s, c),
+                 sim.best(s, [v for v in kb.verb_senses.get(c, ()) if v not in opposite]))
             if c in named[s]:
                 _add(atoms, "names", (s, c))
     extra = kb.word_senses(sim)
