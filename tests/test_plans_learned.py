@@ -24,10 +24,13 @@ def sim(wordnet):
 
 def test_learned_file_matches_the_training_data(sim):
     from mlnplan.plans.knowledge import load_kb
+    from mlnplan.plans.model import plan_model
     from mlnplan.plans.training import header, part_databases
 
     first_two = "".join(LEARNED.read_text(encoding="utf-8").splitlines(keepends=True)[:2])
-    parts = part_databases(load_kb(), sim, seed=0)
+    # part B's evidence reads part D's answers: with the file's own part-D weights (which
+    # part D's digest vouches for), not relearned here, whose last bits may differ by machine
+    parts = part_databases(load_kb(), sim, seed=0, locator=plan_model(LEARNED))
     assert first_two == header(0, parts), "kb/household.learned.mln is stale: run `make kb`"
 
 

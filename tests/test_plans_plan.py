@@ -73,6 +73,37 @@ def test_procedures_ranked_by_workspace_fit(kb):
     assert by_pot.procedures[0].probability > by_pot.procedures[1].probability
 
 
+def test_an_object_kept_in_a_place_in_view_is_findable(kb):
+    """Part B's ``findable``: the sheet's objects not in view, each counted by the probability
+    (part D) that it is kept in a storage place the workspace shows."""
+    from mlnplan.plans import evidence as ev
+    from mlnplan.plans.model import plan_model
+    from mlnplan.plans.planner import kept_in_view
+    from mlnplan.plans.similarity import default_similarity
+
+    sim, mln = default_similarity(), plan_model()
+    water = parse_world({"objects": [{"id": "water", "type": "water.n.06"}]})
+    assert kept_in_view(["pot.n.01"], water, kb=kb, sim=sim, mln=mln) == {}
+    shelf = water.with_object(WorldObject("cabinet", "cabinet.n.01"))
+    got = kept_in_view(["pot.n.01", "water.n.06"], shelf, kb=kb, sim=sim, mln=mln)
+    where = locate("pot.n.01", shelf, kb=kb)
+    assert set(got) == {"pot.n.01"}     # the water is in view: nothing to look for
+    assert got["pot.n.01"] == pytest.approx(
+        sum(l.probability for l in where.locations if l.object == "cabinet"))
+    assert got["pot.n.01"] > 0.5
+    told = shelf.with_not_at("pot.n.01", "cabinet.n.01")
+    assert kept_in_view(["pot.n.01"], told, kb=kb, sim=sim, mln=mln)["pot.n.01"] < 1e-9
+    pot = next((i, s) for i, s in enumerate(kb.sheets) if s.title == "Boil water."
+               and any(c == "pot.n.01" for c, _ in ev.needed_concepts(s)))
+    atoms = dict(ev.sheet_evidence(["water.n.06"], [pot], shelf, sim, findable=got).atoms)
+    h = f"h{pot[0]}"
+    assert atoms[ev.GroundAtom("misfit", (h,))] == pytest.approx(0.5)
+    assert atoms[ev.GroundAtom("findable", (h,))] == pytest.approx(got["pot.n.01"] / 2)
+    # the learned weight rewards it: the pot sheet fits better once the cabinet is in view
+    prob = lambda p: next(q.probability for q in p.procedures if q.index == pot[0])
+    assert prob(plan("Boil water.", shelf, kb=kb)) > prob(plan("Boil water.", water, kb=kb))
+
+
 def test_locate_any_noun_and_exclusion(kb):
     d = locate("milk", kitchen_world(), kb=kb)
     assert d.thing == "milk.n.01"

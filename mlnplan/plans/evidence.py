@@ -142,10 +142,14 @@ def available(concept: str, world, sim) -> bool:
     return any(sim.is_a(o.type, concept) for o in world.objects)
 
 
-def sheet_evidence(task_senses, candidates, world, sim, *, abstract=()) -> Evidence:
+def sheet_evidence(task_senses, candidates, world, sim, *, abstract=(),
+                   findable=None) -> Evidence:
     """Evidence for choosing among ``candidates`` (``(index, Sheet)`` pairs).
 
-    ``task_senses`` are the senses of the instruction's objects.
+    ``task_senses`` are the senses of the instruction's objects. ``findable`` maps a concept
+    not in view to the probability (from part D, the engine's) that it is kept in a storage
+    place the workspace shows; ``findable(h)`` is the sum of those probabilities over the
+    sheet's objects not in view, as a share of its objects (``misfit`` counts them whole).
     """
     atoms: dict = {}
     names = []
@@ -165,8 +169,10 @@ def sheet_evidence(task_senses, candidates, world, sim, *, abstract=()) -> Evide
             needs = [c for c, _ in needed_concepts(sheet)
                      if not any(sim.is_a(c, a) for a in abstract)]
             if needs:
-                lacking = sum(1 for c in needs if not available(c, world, sim))
-                _add(atoms, "misfit", (h,), lacking / len(needs))
+                lacking = [c for c in needs if not available(c, world, sim)]
+                _add(atoms, "misfit", (h,), len(lacking) / len(needs))
+                found = sum((findable or {}).get(c, 0.0) for c in lacking)
+                _add(atoms, "findable", (h,), found / len(needs))
     _add(atoms, "no_sheet", (NO_SHEET,))
     domains = (("task", (TASK,)), ("sheet", tuple(names) + (NO_SHEET,)))
     return Evidence(tuple(atoms.items()), domains, ("achieved_by",))

@@ -128,8 +128,11 @@ def rank_sheets(session, core, senses) -> tuple[tuple[Procedure, ...], float]:
     if not cands:
         return (), 1.0
     session.sheets_grounded.update(i for i, _ in cands)
+    needs = [c for _, s in cands for c, _ in ev.needed_concepts(s)
+             if not _is_abstract(session, c)]
+    findable = kept_in_view(needs, session.world, kb=kb, sim=session.sim, mln=session.mln)
     evidence = ev.sheet_evidence(tuple(senses), cands, session.world, session.sim,
-                                 abstract=session.abstract)
+                                 abstract=session.abstract, findable=findable)
     r = session.infer(evidence)
     probs = r.block("achieved_by", ev.TASK)
     procs = []
@@ -412,6 +415,21 @@ def locate(thing: str, world: World | None = None, *, kb=None, not_in=(), sim=No
     locs.sort(key=lambda l: (-l.probability, l.place))
     return LocationDistribution(synset, tuple(locs), tuple(dict.fromkeys(excluded)), relatives,
                                 time.perf_counter() - t0)
+
+
+def kept_in_view(concepts, world, *, kb, sim, mln) -> dict[str, float]:
+    """``{concept: probability that it is kept in a storage place the workspace shows}`` for
+    the ``concepts`` not in view (part D, :func:`locate`; the world's ``not_at`` facts
+    count); empty when the workspace shows no storage place. Part B's ``misfit`` reads it."""
+    if world is None or not any(sim.is_a(o.type, p) for o in world.objects for p in kb.places):
+        return {}
+    out = {}
+    for c in dict.fromkeys(concepts):
+        if c in out or ev.available(c, world, sim):
+            continue
+        d = locate(c, world, kb=kb, sim=sim, mln=mln)
+        out[c] = sum(l.probability for l in d.locations if l.object is not None)
+    return out
 
 
 def resolve_place(word: str, kb, sim) -> str:

@@ -14,8 +14,10 @@ feature computed from *other* sheets is worth:
   a candidate known from the core definitions alone, and then the truth stays the core;
 * **B** (procedure): every howto's title as an instruction, once with its sheet among the
   candidates (truth: that sheet), once more with one of its needed objects (seeded) not in
-  view (truth: still that sheet — the robot's view is partial, the object is looked for), and
-  once without it and its duplicates (truth: ``NoSheet``, unless another title covers it);
+  view but the place a storage fact keeps it in (if any) in view (truth: still that sheet —
+  the robot's view is partial, the object is looked for), and once without it and its
+  duplicates (truth: ``NoSheet``, unless another title covers it). ``findable`` reads part
+  D's answers, so part D is learned first (:func:`part_databases`);
 * **C** (grounding): every object a howto needs, in generated workspaces: its own type, a kind
   of it, a sibling when the concept is known to be absent, two objects that differ in a required state,
   two kinds of it of which the instruction names one (``asked_for``), its direct hypernym
@@ -161,10 +163,24 @@ def frame_databases(kb, sim, *, skip=()) -> list[Database]:
 
 
 # -- B ----------------------------------------------------------------------------------------
-def sheet_databases(kb, sim, *, skip=(), seed=0) -> list[Database]:
+def sheet_databases(kb, sim, *, skip=(), seed=0, locator=None) -> list[Database]:
     """Part B training worlds (candidates renumbered in order, so the databases do not depend
-    on the sheets' positions in the knowledge base)."""
+    on the sheets' positions in the knowledge base). ``locator`` is the plan model with part
+    D's weights, which says how likely an object not in view is kept in a place in view
+    (``misfit``, :func:`mlnplan.plans.planner.kept_in_view`); ``None``: nothing counts as
+    findable."""
+    from mlnplan.plans.planner import kept_in_view
+
+    facts = kb.without(skip)
     dbs = []
+
+    def evidence(senses, cands, world):
+        findable = {}
+        if locator is not None:
+            needs = [c for _, s in cands for c, _ in ev.needed_concepts(s)]
+            findable = kept_in_view(needs, world, kb=facts, sim=sim, mln=locator)
+        return ev.sheet_evidence(senses, cands, world, sim, findable=findable)
+
     for hi, sheet in enumerate(kb.sheets):
         if hi in skip or not sheet.steps:
             continue
@@ -177,18 +193,22 @@ def sheet_databases(kb, sim, *, skip=(), seed=0) -> list[Database]:
         cands = [(i, s) for i, s in enumerate(kb.sheets) if s.steps and s.frame.core == core
                  and i not in skip]
         pos = {i: k for k, (i, _) in enumerate(cands)}
-        e = ev.sheet_evidence(senses, [(pos[i], s) for i, s in cands], world, sim)
+        e = evidence(senses, [(pos[i], s) for i, s in cands], world)
         dbs.append(_db(e, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
         if needs:
             # the robot's view is partial: one needed object (seeded) is not in view, and the
             # procedure is still the one that achieves the task (the object is looked for)
             gone = _pick(seed, f"B\0{sheet.source}\0{sheet.title}", sorted(set(needs)), 1)[0]
             partial = World(tuple(o for o in world.objects if o.type != gone))
-            e3 = ev.sheet_evidence(senses, [(pos[i], s) for i, s in cands], partial, sim)
+            kept = [p for t, p in facts.storage if t == gone]
+            if kept and not ev.available(kept[0], partial, sim):
+                # ... and what it does show may be where the object is kept
+                partial = partial.with_object(WorldObject("place", kept[0]))
+            e3 = evidence(senses, [(pos[i], s) for i, s in cands], partial)
             dbs.append(_db(e3, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
         same = {i for i, s in cands if s.frame == sheet.frame}
         rest = [(k, s) for k, (i, s) in enumerate(c for c in cands if c[0] not in same)]
-        e2 = ev.sheet_evidence(senses, rest, world, sim)
+        e2 = evidence(senses, rest, world)
         values = dict(e2.atoms)
         covered = any(values.get(GroundAtom("title_is_a", (f"h{k}",)), 0) >= 1.0 and
                       values.get(GroundAtom("unmatched", (f"h{k}",)), 0) == 0 for k, _ in rest)
@@ -322,12 +342,26 @@ def role_databases(kb, sim, *, skip=()) -> list[Database]:
     return dbs
 
 
-def part_databases(kb, sim, *, skip=(), seed=0) -> dict[str, list[Database]]:
-    """``{part: training databases}`` without the sheets at indices ``skip``."""
+def part_databases(kb, sim, *, skip=(), seed=0, mln=None, cache=None,
+                   locator=None) -> dict[str, list[Database]]:
+    """``{part: training databases}`` without the sheets at indices ``skip``.
+
+    Part B's evidence reads part D's answers (how likely a thing not in view is kept in a
+    place in view), so part D is learned first, from its own databases (``mln``: the model to
+    learn in, default the hand-weighted one; ``cache`` as in :func:`learn_plan_model`), unless
+    ``locator``, a model with part D's weights, is given (the freshness test passes the
+    learned file, so B's digest does not depend on how this machine's floats round).
+    """
+    from mlnplan.plans.model import plan_model
+
+    mln = mln if mln is not None else plan_model(learned=False)
+    located = location_databases(kb, sim, skip=skip)
+    if locator is None:
+        locator = combine(mln, _learned(mln, located, "D", cache))
     return {"A": frame_databases(kb, sim, skip=skip),
-            "B": sheet_databases(kb, sim, skip=skip, seed=seed),
+            "B": sheet_databases(kb, sim, skip=skip, seed=seed, locator=locator),
             "C": grounding_databases(kb, sim, skip=skip, seed=seed),
-            "D": location_databases(kb, sim, skip=skip),
+            "D": located,
             "E": role_databases(kb, sim, skip=skip)}
 
 
@@ -396,18 +430,22 @@ def learn_plan_model(kb=None, *, skip=(), seed=0, sim=None, mln=None, cache=None
 
         sim = default_similarity()
     mln = mln if mln is not None else plan_model(learned=False)
-    parts = part_databases(kb, sim, skip=skip, seed=seed)
+    cache = {} if cache is None else cache
+    parts = part_databases(kb, sim, skip=skip, seed=seed, mln=mln, cache=cache)
     weights: dict[int, float] = {}
     for part, dbs in parts.items():
-        key = (part, part_digest(dbs))
-        if cache is None or key not in cache:
-            got = learn_weights(mln, dbs, part)
-            if cache is None:
-                weights.update(got)
-                continue
-            cache[key] = got
-        weights.update(cache[key])
+        weights.update(_learned(mln, dbs, part, cache))
     return combine(mln, weights), sum(len(d) for d in parts.values())
+
+
+def _learned(mln, dbs, part, cache) -> dict[int, float]:
+    """:func:`learn_weights`, through ``cache`` (``(part, digest)`` -> weights) when given."""
+    if cache is None:
+        return learn_weights(mln, dbs, part)
+    key = (part, part_digest(dbs))
+    if key not in cache:
+        cache[key] = learn_weights(mln, dbs, part)
+    return cache[key]
 
 
 def header(seed: int, parts: dict[str, list]) -> str:
@@ -435,10 +473,11 @@ def main(argv=None) -> int:  # pragma: no cover - `make kb`
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     kb, sim, mln = default_kb(), default_similarity(), plan_model(learned=False)
-    parts = part_databases(kb, sim, seed=args.seed)
+    cache: dict = {}
+    parts = part_databases(kb, sim, seed=args.seed, mln=mln, cache=cache)
     weights: dict[int, float] = {}
     for part, dbs in parts.items():
-        weights.update(learn_weights(mln, dbs, part))
+        weights.update(_learned(mln, dbs, part, cache))
     write_text_atomically(args.out, header(args.seed, parts) + format_mln(combine(mln, weights)))
     print(f"wrote {args.out} ({sum(len(d) for d in parts.values())} training databases)",
           file=sys.stderr)
