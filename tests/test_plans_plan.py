@@ -227,3 +227,16 @@ def test_a_verb_never_evokes_the_core_of_its_antonym(wordnet):
     assert all(x.title != "Turn off the mixer." for x in p.procedures if x.probability > 0.5)
     q = plan("Switch on the mixer")                      # with its sheet: planned as before
     assert q.planned and q.task.core == "Starting"
+
+
+def test_kept_in_view_asks_part_d_once_per_object_in_a_plan(wordnet, monkeypatch):
+    # a plan ranks the sheets of several (sub-)tasks; each missing object's storage answer is
+    # computed once ("Make an Italian dinner." took 2.5 s asking part D 105 times)
+    from mlnplan.plans import planner
+
+    calls = []
+    real = planner.locate
+    monkeypatch.setattr(planner, "locate", lambda thing, *a, **k: calls.append(thing) or real(thing, *a, **k))
+    p = planner.plan("Make an Italian dinner.")
+    assert p.planned and calls
+    assert len(calls) == len(set(calls))

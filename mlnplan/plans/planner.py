@@ -43,6 +43,7 @@ class _Session:
         self.atoms = 0
         self.factors = 0
         self.sheets_grounded: set[int] = set()
+        self.located: dict = {}   # part D's answers in this world: {concept: LocationDistribution}
         self.abstract = tuple(dict.fromkeys(DEFAULT_ABSTRACTIONS + (world.abstractions if world else ())))
 
     def infer(self, evidence):
@@ -130,7 +131,8 @@ def rank_sheets(session, core, senses) -> tuple[tuple[Procedure, ...], float]:
     session.sheets_grounded.update(i for i, _ in cands)
     needs = [c for _, s in cands for c, _ in ev.needed_concepts(s)
              if not _is_abstract(session, c)]
-    findable = kept_in_view(needs, session.world, kb=kb, sim=session.sim, mln=session.mln)
+    findable = kept_in_view(needs, session.world, kb=kb, sim=session.sim, mln=session.mln,
+                            memo=session.located)
     evidence = ev.sheet_evidence(tuple(senses), cands, session.world, session.sim,
                                  abstract=session.abstract, findable=findable)
     r = session.infer(evidence)
@@ -168,8 +170,10 @@ def _bind(session, symbols, mentioned, products=frozenset()) -> dict:
             out[(concept, props)] = dict(object=None, object_type=None, probability=p,
                                          product=True, alternatives=alts)
         elif best == ev.UNSEEN or not ranked:
-            dist = locate(concept, session.world, kb=session.kb, sim=session.sim,
-                          mln=session.mln)
+            dist = session.located.get(concept)
+            if dist is None:
+                dist = session.located[concept] = locate(concept, session.world, kb=session.kb,
+                                                         sim=session.sim, mln=session.mln)
             out[(concept, props)] = dict(object=None, object_type=None, probability=p,
                                          locations=dist.locations, alternatives=alts)
         else:
@@ -417,17 +421,23 @@ def locate(thing: str, world: World | None = None, *, kb=None, not_in=(), sim=No
                                 time.perf_counter() - t0)
 
 
-def kept_in_view(concepts, world, *, kb, sim, mln) -> dict[str, float]:
+def kept_in_view(concepts, world, *, kb, sim, mln, memo: dict | None = None) -> dict[str, float]:
     """``{concept: probability that it is kept in a storage place the workspace shows}`` for
     the ``concepts`` not in view (part D, :func:`locate`; the world's ``not_at`` facts
-    count); empty when the workspace shows no storage place. Part B's ``misfit`` reads it."""
+    count); empty when the workspace shows no storage place. Part B's ``misfit`` reads it.
+    ``memo`` (``{concept: LocationDistribution}``) keeps part D's answers across calls with
+    the same world, knowledge and model (one plan ranks the sheets of several cores and
+    sub-tasks, which share objects, and binds them)."""
     if world is None or not any(sim.is_a(o.type, p) for o in world.objects for p in kb.places):
         return {}
+    memo = {} if memo is None else memo
     out = {}
     for c in dict.fromkeys(concepts):
         if c in out or ev.available(c, world, sim):
             continue
-        d = locate(c, world, kb=kb, sim=sim, mln=mln)
+        d = memo.get(c)
+        if d is None:
+            d = memo[c] = locate(c, world, kb=kb, sim=sim, mln=mln)
         out[c] = sum(l.probability for l in d.locations if l.object is not None)
     return out
 
