@@ -240,3 +240,21 @@ def test_kept_in_view_asks_part_d_once_per_object_in_a_plan(wordnet, monkeypatch
     p = planner.plan("Make an Italian dinner.")
     assert p.planned and calls
     assert len(calls) == len(set(calls))
+
+
+def test_plans_in_one_workspace_share_part_ds_answers(wordnet, monkeypatch):
+    # a dialogue turn plans several times with the same knowledge and workspace: part D is
+    # asked once per object over all of them, and a new workspace asks again
+    from conftest import ROOT
+    from mlnplan.plans import load_world, planner
+
+    world = load_world(ROOT / "kb" / "dialogue_kitchen.json")
+    calls = []
+    real = planner.locate
+    monkeypatch.setattr(planner, "locate", lambda thing, *a, **k: calls.append(thing) or real(thing, *a, **k))
+    planner.plan("Prepare cereal.", world)
+    first = len(calls)
+    planner.plan("Prepare cereal.", world)
+    assert first > 0 and len(calls) == first
+    planner.plan("Prepare cereal.", load_world(ROOT / "kb" / "dialogue_kitchen.json"))
+    assert len(calls) == 2 * first          # another workspace object: asked again

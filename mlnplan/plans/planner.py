@@ -35,6 +35,23 @@ from mlnplan.plans.world import DEFAULT_ABSTRACTIONS, World, check_types, kitche
 MAX_DEPTH = 2
 
 
+_LOCATED: list = []   # [(kb, world, sim, mln, {concept: LocationDistribution})], newest last
+
+
+def _located_memo(kb, world, sim, mln) -> dict:
+    """Part D's answers (``locate`` without ``not_in``) for one knowledge base, world, taxonomy
+    and model, shared by the plans made with them (a dialogue turn plans several times in the
+    same workspace). Keyed by identity, the objects kept alive in the entry; the last 8
+    combinations are kept."""
+    for entry in _LOCATED:
+        if entry[0] is kb and entry[1] is world and entry[2] is sim and entry[3] is mln:
+            return entry[4]
+    memo: dict = {}
+    _LOCATED.append((kb, world, sim, mln, memo))
+    del _LOCATED[:-8]
+    return memo
+
+
 class _Session:
     """What one call shares: model, knowledge, taxonomy degrees, sizes for the context report."""
 
@@ -43,7 +60,7 @@ class _Session:
         self.atoms = 0
         self.factors = 0
         self.sheets_grounded: set[int] = set()
-        self.located: dict = {}   # part D's answers in this world: {concept: LocationDistribution}
+        self.located = _located_memo(kb, world, sim, mln)
         self.abstract = tuple(dict.fromkeys(DEFAULT_ABSTRACTIONS + (world.abstractions if world else ())))
 
     def infer(self, evidence):
