@@ -23,11 +23,10 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from mlnplan.logic import Database, GroundAtom
-from mlnplan.rewards.kb import (ASKS, HYPOTHESIS_TYPE, command_predicates, goal_predicate_for, load_task_model,
-                                preference_formulas, state_predicates)
+from mlnplan.logic import Database
+from mlnplan.rewards.hypotheses import hypothesis_database
+from mlnplan.rewards.kb import ASKS, command_predicates, load_task_model, preference_formulas
 from mlnplan.rewards.mentions import command_evidence
-from mlnplan.rewards.world import OBJECT_TYPES, state_atoms
 
 __all__ = ["features_kb", "learn_preferences", "training_database", "training_databases"]
 
@@ -50,18 +49,10 @@ def training_database(space, tokens: Sequence[str], posterior, *, names=(), rela
         goals.setdefault(h.goal, atoms)
     best = max(goals, key=lambda g: (by_goal.get(g, 0.0), g))
     names_h = tuple(f"t{k}" for k in range(len(goals)))
-    evidence = list(state_atoms(space.state, state_predicates(mln)).evidence)
-    for name, (goal, atoms) in zip(names_h, goals.items()):
-        evidence.append((GroundAtom(ASKS, (name,)), 1.0 if goal == best else 0.0))
-        for atom in atoms:
-            gp = goal_predicate_for(atom.predicate, mln)
-            if gp is not None:
-                evidence.append((GroundAtom(gp, (name, *(t.name for t in atom.args))), 1.0))
-    evidence += command_evidence(tokens, space.state, names=names, relatedness=relatedness,
-                                 predicates=command_predicates(mln))
-    objects = space.state.objects()
-    return Database(evidence=tuple(evidence),
-                    domains=tuple((t, objects[t]) for t in OBJECT_TYPES) + ((HYPOTHESIS_TYPE, names_h),))
+    command = command_evidence(tokens, space.state, names=names, relatedness=relatedness,
+                               predicates=command_predicates(mln))
+    return hypothesis_database(space.state, mln, list(goals.values()), names_h, extra=command,
+                               asks=[(n, 1.0 if g == best else 0.0) for n, g in zip(names_h, goals)])
 
 
 def training_databases(instances, cache, *, relatedness: str = "wordnet") -> list[Database]:

@@ -59,7 +59,7 @@ from mlnplan.rewards.kb import (ASKS, DEFAULT_KB, HYPOTHESIS_TYPE, goal_predicat
                                 preference_formulas, resolve_kb, state_predicates)
 from mlnplan.rewards.tasks import (DEFAULT_MACHINE_ORDER, binding_constraints, ground_tasks, lifted_tasks,
                                    machine_tokens)
-from mlnplan.rewards.world import State, state_atoms
+from mlnplan.rewards.world import OBJECT_TYPES, State, state_atoms
 
 #: How hypotheses are gathered into reward functions: per (lifted task, grounding) as they are
 #: generated, by label string (the released code), or by set of goal atoms (one per reward).
@@ -303,17 +303,26 @@ def _network(state: State, path, goals, *, extra=(), formulas=None):
     mln = load_task_model(path)
     names = tuple(f"h{k}" for k in range(len(goals)))
     prefs = preference_formulas(mln) if formulas is None else tuple(formulas)
-    evidence = list(state_atoms(state, state_predicates(mln)).evidence) + list(extra)
-    if prefs:  # goal atoms matter only to the formulas that read them
-        for k, atoms in enumerate(goals):
-            for atom in atoms:
-                goal = goal_predicate_for(atom.predicate, mln)
-                if goal is not None:
-                    evidence.append((GroundAtom(goal, (names[k], *(t.name for t in atom.args))), 1.0))
-    domains = tuple((t, state.objects()[t]) for t in ("agent", "block", "room", "door")) + \
-        ((HYPOTHESIS_TYPE, names),)
-    db = Database(evidence=tuple(evidence), domains=domains)
+    # goal atoms matter only to the formulas that read them
+    db = hypothesis_database(state, mln, goals if prefs else [() for _ in goals], names, extra=extra)
     return ground(mln.with_formulas(prefs), db, queries=(ASKS,), closed_world=True)
+
+
+def hypothesis_database(state: State, mln, goals, names, *, extra=(), asks=()) -> Database:
+    """The evidence a task knowledge base ``mln`` is grounded with in ``state``: the state
+    predicates' atoms, ``extra`` (a command's evidence), each hypothesis constant of ``names``
+    with its goal atoms (``goals``, one tuple per hypothesis) as goal-predicate atoms, and
+    ``asks`` (``(name, truth)`` pairs, for training databases); the domains are the state's
+    objects and the hypothesis constants."""
+    evidence = list(state_atoms(state, state_predicates(mln)).evidence) + list(extra)
+    evidence += [(GroundAtom(ASKS, (name,)), truth) for name, truth in asks]
+    for name, atoms in zip(names, goals):
+        for atom in atoms:
+            goal = goal_predicate_for(atom.predicate, mln)
+            if goal is not None:
+                evidence.append((GroundAtom(goal, (name, *(t.name for t in atom.args))), 1.0))
+    domains = tuple((t, state.objects()[t]) for t in OBJECT_TYPES) + ((HYPOTHESIS_TYPE, tuple(names)),)
+    return Database(evidence=tuple(evidence), domains=domains)
 
 
 def space_of(hypotheses, priors) -> HypothesisSpace:
@@ -410,5 +419,5 @@ def clear_cache() -> None:
     _with_command.cache_clear()
 
 
-__all__ = ["GROUPINGS", "TaskHypothesis", "GroundedPrior", "Posterior", "HypothesisSpace", "hypothesis_space", "space_of",
+__all__ = ["GROUPINGS", "hypothesis_database", "TaskHypothesis", "GroundedPrior", "Posterior", "HypothesisSpace", "hypothesis_space", "space_of",
            "grounded_priors", "enumerate_hypotheses", "clear_cache"]
