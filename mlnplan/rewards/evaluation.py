@@ -263,8 +263,7 @@ def leave_one_out_runs(instances: Sequence[CommandInstance], model: str, *, runs
     :func:`leave_one_out`; ``runs`` is a sequence of ``(protocol, tie_break or None)``;
     ``features`` as :func:`transfer` (learned in each fold)."""
     runs = _check_runs(model, runs)
-    if features and model == "action":
-        raise DataError("command features combine with a language model (bow, ibm2), not the action baseline")
+    _check_features(model, features)
     cache = cache or TaskModelCache()
     tests = _tests_for(instances, novel)
     n = len(instances)
@@ -325,6 +324,11 @@ def leave_one_out(instances: Sequence[CommandInstance], model: str, *, cache: Ta
     return next(iter(runs.values()))
 
 
+def _check_features(model: str, features: bool) -> None:
+    if features and model == "action":
+        raise DataError("command features combine with a language model (bow, ibm2), not the action baseline")
+
+
 def _features(train, cache: TaskModelCache, model_options, databases=None) -> tuple:
     """The command-feature preferences of ``cache.kb`` learned on ``train`` (their training
     databases if built), with the relatedness that decides what a word names (the language
@@ -347,8 +351,7 @@ def transfer(train: Sequence[CommandInstance], test: Sequence[CommandInstance], 
     ``features``: also learn the command-feature preferences of ``train_cache.kb`` on ``train``
     (:mod:`mlnplan.rewards.features`) and ground each test command with them."""
     runs = _check_runs(model, runs)
-    if features and model == "action":
-        raise DataError("command features combine with a language model (bow, ibm2), not the action baseline")
+    _check_features(model, features)
     weighted = None if model == "action" else training_instances(train, train_cache)
     fitted = _fit(model, list(train), weighted, model_options)
     learned = _features(list(train), train_cache, model_options) if features else None
