@@ -47,32 +47,19 @@ COLUMN = {"amt-simplified": "simplified", "amt-original": "original", "amt-novel
 #: The cross-study cells: (train data set, test data set).
 TRANSFER = (("expert-md", "amt-original"), ("amt-original", "expert-md"))
 RUNS = (("paper", None), ("merged", None))
-#: Model variants of the cross-study table: the paper's models, and the same with backoffs for
-#: what one study never saw of the other (words and machine words never seen: the word a machine
-#: word names, ``lexical``; command lengths never seen with a machine length: the smoothed length
-#: model). Fixed before any cross-study run; the in-study leave-one-out cell is run with each.
-#: *wordnet*: the backoff with WordNet relatedness instead of the named word alone (a word backs
-#: off to the machine word(s) it is most related to; ``mlnplan.taxonomy.relatedness``).
-VARIANTS = {"paper": {}, "backoff": {"bow": {"lexical": 0.5},
-                                     "ibm2": {"lexical": 0.5, "length_estimate": "smoothed"}},
-            "wordnet": {"bow": {"lexical": 0.5, "relatedness": "wordnet"},
-                        "ibm2": {"lexical": 0.5, "length_estimate": "smoothed", "relatedness": "wordnet"}}}
-#: *features*: the *wordnet* model with the command features of ``kb/command_features.mln`` (the
-#: room named last, the blocks named), their weights learned on the training commands by the
-#: engine (``mlnplan.rewards.features``).
-VARIANTS["features"] = VARIANTS["wordnet"]
-FEATURES = {"features"}
+# The model variants of the cross-study table are ``mlnplan.rewards.evaluation.VARIANTS`` (the
+# paper's models; *backoff*, *wordnet* and *features*, fixed before any cross-study run); the
+# in-study leave-one-out cell is run with each.
 
 
 def run_cell(data: str, dataset: str, model: str, weighting: str, train: str | None = None,
              machine_order: str = "parts", variant: str = "paper") -> dict:
     """One cell under both protocols: ``{protocol: cell json}``."""
-    from mlnplan.rewards.evaluation import evaluate_protocols
+    from mlnplan.rewards.evaluation import evaluate_protocols, variant_options
 
-    options = VARIANTS[variant].get(model) or None
+    options, features = variant_options(variant, model)
     results = evaluate_protocols(data, dataset, model, runs=RUNS, train_dataset=train, weighting=weighting,
-                                 machine_order=machine_order, model_options=options,
-                                 features=variant in FEATURES)
+                                 machine_order=machine_order, model_options=options, features=features)
     out = {}
     for (protocol, _), r in results.items():
         j = r.to_json()
@@ -170,6 +157,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     from mlnplan.rewards.dataset import resolve_data_root
+    from mlnplan.rewards.evaluation import VARIANTS
 
     try:
         resolve_data_root(args.data)

@@ -115,7 +115,10 @@ def test_eval_commands_json(shared_data, capsys):
     assert main(["eval", "commands", "--data", str(shared_data / "commandsToTasks"), "--dataset", "expert",
                  "--model", "ibm2", "--limit", "16", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"dataset", "model", "accuracy", "correct", "total", "seconds"}
+    assert set(out) == {"dataset", "model", "accuracy", "correct", "total", "seconds", "protocol", "variant",
+                        "train", "evaluation"}
+    assert (out["evaluation"], out["train"], out["variant"], out["protocol"]) == \
+        ("leave-one-out", "expert", "paper", "merged")
     assert out["dataset"] == "expert" and out["model"] == "ibm2" and out["total"] == 16
     assert out["accuracy"] == pytest.approx(out["correct"] / out["total"], abs=1e-6)
 
@@ -190,6 +193,84 @@ def test_eval_commands_prints_progress_on_stderr(shared_data, capsys, monkeypatc
     assert main(["eval", "commands", "--data", str(shared_data), "--dataset", "amt-simplified",
                  "--model", "bow", "--limit", "3"]) == 0
     captured = capsys.readouterr()
-    assert captured.out.startswith("amt-simplified bow: ") and "(" in captured.out
+    assert captured.out.startswith("amt-simplified bow (leave-one-out): ") and "(" in captured.out
     err = captured.err.splitlines()
     assert [e.split(" tests")[0] for e in err] == [f"amt-simplified bow: {k}/3" for k in (1, 2, 3)]
+
+
+def test_cli_variants_are_the_evaluations():
+    from mlnplan.cli.commands import _VARIANTS
+    from mlnplan.rewards.evaluation import VARIANTS
+
+    assert _VARIANTS == tuple(VARIANTS)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--model", "action", "--variant", "wordnet"], "not 'action'"),
+    (["--model", "bow", "--train-on", "expert"], "the test set itself"),
+    (["--model", "action", "--variant", "features"], "not 'action'"),
+])
+def test_eval_commands_bad_variant_or_transfer_is_a_clear_error(argv, message, capsys):
+    # checked before the data is read, so no data is needed
+    assert main(["eval", "commands", "--data", ".", "--dataset", "expert", *argv]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_features_variant_needs_a_kb_with_command_predicates(tmp_path, capsys):
+    assert main(["train-commands", "--data", ".", "--dataset", "expert", "--model", "ibm2", "--variant",
+                 "features", "--kb", "kb/cleanup_expert.mln", "-o", str(tmp_path / "m.json")]) == 2
+    assert "declares no command predicates" in capsys.readouterr().err
+    assert not (tmp_path / "m.json").exists()
+
+
+@pytest.mark.shared
+def test_eval_commands_cross_study_transfer(shared_data, capsys):
+    assert main(["eval", "commands", "--data", str(shared_data), "--dataset", "amt-original", "--model", "bow",
+                 "--train-on", "expert-md", "--variant", "backoff", "--limit", "24", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["evaluation"], out["train"], out["variant"], out["total"]) == \
+        ("trained on expert-md", "expert-md", "backoff", 24)
+    assert out["accuracy"] == pytest.approx(out["correct"] / 24, abs=1e-6)
+    assert main(["eval", "commands", "--data", str(shared_data), "--dataset", "amt-original", "--model", "bow",
+                 "--train-on", "expert-md", "--limit", "24"]) == 0
+    assert capsys.readouterr().out.startswith("amt-original bow (trained on expert-md): ")
+
+
+@pytest.mark.shared
+def test_train_with_command_features_then_ground(shared_data, tmp_path, capsys):
+    """A features model keeps its learned preference weights; ground-command grounds with them, and
+    refuses a knowledge base whose preferences are not the ones it learned."""
+    path = tmp_path / "features.json"
+    assert main(["train-commands", "--data", str(shared_data), "--dataset", "expert-md", "--model", "ibm2",
+                 "--variant", "features", "-o", str(path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["kb"] == "cleanup_expert_mentions.mln" and summary["variant"] == "features"
+    saved = json.loads(path.read_text())["metadata"]["features"]
+    assert saved["relatedness"] == "wordnet" and len(saved["preferences"]) == 3
+    assert all(p["weight"] > 0.5 for p in saved["preferences"])  # learned, not the file's 0
+    plain = tmp_path / "plain.json"
+    assert main(["train-commands", "--data", str(shared_data), "--dataset", "expert-md", "--model", "ibm2",
+                 "--variant", "wordnet", "-o", str(plain)]) == 0
+    capsys.readouterr()
+    start = shared_data / "commandsToTasks" / "allTurkTrain" / "star2tan_1.txt"
+    answers = {}
+    for name, model in (("features", path), ("wordnet", plain)):
+        assert main(["ground-command", "take the chair to the green room", "--state", str(start), "--colours",
+                     "old", "--model", str(model), "--json"]) == 0
+        answers[name] = {t["task"]: t["probability"] for t in json.loads(capsys.readouterr().out)["tasks"]}
+    # room0 is the green room: the command names the block and names room0 last, and both
+    # learned weights are positive, so moving the block there is more probable with them
+    goal = "blockInRoom(block0, room0)"
+    assert answers["features"][goal] > answers["wordnet"][goal] + 0.01
+    assert max(answers["features"], key=answers["features"].get) == goal
+    import shutil
+    from pathlib import Path
+
+    for name in ("cleanup.mln", "cleanup_expert.mln", "command_features.mln"):
+        shutil.copy(Path(__file__).resolve().parents[1] / "kb" / name, tmp_path / name)
+    other = tmp_path / "other.mln"
+    other.write_text('#include "cleanup_expert.mln"\n#include "command_features.mln"\n'
+                     "0 asks(h) ^ goalAgentInRoom(h, a, r) ^ mentions(b)\n")
+    assert main(["ground-command", "take the chair to the green room", "--state", str(start), "--colours", "old",
+                 "--model", str(path), "--kb", str(other)]) == 2
+    assert "not the preference formulas" in capsys.readouterr().err

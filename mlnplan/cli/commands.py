@@ -1,7 +1,8 @@
 """Sub-commands of the commands-to-reward-functions system (RSS 2015).
 
 * ``mlnplan eval commands --data PATH --dataset D --model bow|ibm2|action [--json]``:
-  leave-one-out accuracy (Tables I and II);
+  leave-one-out accuracy (Tables I and II); with ``--train-on D2``, cross-study transfer (trained
+  on all of D2, tested on every command of D); ``--variant`` for the models with backoffs;
 * ``mlnplan train-commands --data PATH --dataset D --model bow|ibm2 -o MODEL``: train on a whole
   data set and save the model (JSON);
 * ``mlnplan ground-command "COMMAND" --state STATE --model MODEL [--json]``: the most probable
@@ -23,6 +24,7 @@ from mlnplan.errors import DataError, ModelNotTrainedError
 _DATASETS = ("amt-simplified", "amt-original", "amt-novel", "expert", "expert-md")
 _EVAL_MODELS = ("bow", "ibm2", "action")
 _LANGUAGE_MODELS = ("bow", "ibm2")
+_VARIANTS = ("paper", "backoff", "wordnet", "features")  # mlnplan.rewards.evaluation.VARIANTS (a test checks)
 
 
 def eval_targets(subparsers) -> argparse._SubParsersAction:
@@ -51,7 +53,13 @@ def _add_training_options(p, *, models) -> None:
     p.add_argument("--weighting", default="posterior", choices=("posterior", "original"),
                    help="training weights of machine strings: IRL posterior P(m|s,b) (default) or "
                         "the released code's (full grounded-task weight per constraint set)")
-    _add_kb_option(p, default_text="the data set's: kb/cleanup.mln, or kb/cleanup_expert.mln for the expert data")
+    _add_kb_option(p, default_text="the data set's: kb/cleanup.mln, or kb/cleanup_expert.mln for the expert "
+                                   "data (with --variant features: kb/cleanup_mentions.mln, kb/cleanup_expert_mentions.mln)")
+    p.add_argument("--variant", default="paper", choices=_VARIANTS,
+                   help="the language model as the paper's (default) or with backoffs for what the "
+                        "training commands never had: backoff (the word a machine word names, smoothed "
+                        "lengths), wordnet (WordNet relatedness), features (wordnet plus the command "
+                        "features of kb/command_features.mln, their weights learned by the engine)")
     p.add_argument("--machine-order", default="parts", choices=("parts", "original", "task"),
                    help="how machine strings list the binding constraints: by the goal's objects for "
                         "a task of several parts, so that swapped two-part tasks differ, else as the "
@@ -91,6 +99,10 @@ def register(subparsers) -> None:
                    help="exact ties between the most probable tasks: at random, seeded per test, "
                         "or as the released Java code (its Java 8 / Java 7 HashMap order); "
                         "default: the protocol's")
+    p.add_argument("--train-on", default=None, choices=_DATASETS, metavar="DATASET",
+                   help="cross-study transfer: train on all of DATASET (its own knowledge base and "
+                        "machine names) and ground every command of --dataset in its start state, "
+                        "instead of leave-one-out; e.g. --train-on expert-md --dataset amt-original")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run_eval)
 
@@ -180,20 +192,28 @@ def _progress_bar(desc: str):
 
 
 def run_eval(args) -> int:
-    from mlnplan.rewards.evaluation import evaluate_commands
+    from mlnplan.rewards.evaluation import evaluate_protocols, variant_options
 
+    options, features = variant_options(args.variant, args.model)  # errors before any work
+    if args.train_on is not None and args.train_on == args.dataset:
+        raise DataError(f"--train-on {args.train_on}: the test set itself; leave --train-on out for "
+                        "leave-one-out on it")
     update, close = _progress_bar(f"{args.dataset} {args.model}")
     try:
-        result = evaluate_commands(args.data, args.dataset, args.model, weighting=args.weighting,
-                                   progress=update, limit=args.limit, protocol=args.protocol,
-                                   tie_break=args.tie_break, kb=_kb(args.kb),
-                                   machine_order=args.machine_order, machine_names=args.machine_names)
+        runs = evaluate_protocols(args.data, args.dataset, args.model, runs=[(args.protocol, args.tie_break)],
+                                  train_dataset=args.train_on, weighting=args.weighting, kb=_kb(args.kb),
+                                  machine_order=args.machine_order, machine_names=args.machine_names,
+                                  limit=args.limit, model_options=options, progress=update, features=features)
     finally:
         close()
+    result = next(iter(runs.values()))
+    how = "leave-one-out" if args.train_on is None else f"trained on {args.train_on}"
     if args.json:
-        print(json.dumps(result.to_json()))
+        print(json.dumps({**result.to_json(), "protocol": args.protocol, "variant": args.variant,
+                          "train": args.train_on or args.dataset, "evaluation": how}))
     else:
-        print(f"{result.dataset} {result.model}: {100 * result.accuracy:.2f}% "
+        variant = "" if args.variant == "paper" else f", {args.variant}"
+        print(f"{result.dataset} {result.model} ({how}{variant}): {100 * result.accuracy:.2f}% "
               f"({result.correct}/{result.total}) in {result.seconds:.1f} s")
     return 0
 
@@ -219,19 +239,29 @@ def run_train(args) -> int:
     from mlnplan.rewards.grounding import TaskModelCache
     from mlnplan.language.models import save_model
 
+    from mlnplan.rewards.evaluation import variant_options
+    from mlnplan.rewards import features as command_features
+
     _check_output(args.output)  # before training, so a bad path costs no training time
+    options, features = variant_options(args.variant, args.model)
     kb = _kb(args.kb)
     start = time.perf_counter()
     spec = DATASETS[args.dataset]
-    kb = spec.kb if kb is None else kb
+    if kb is None:
+        kb = command_features.features_kb(spec.kb) if features else spec.kb
+    if features:
+        command_features.check_features_kb(kb)
     instances = load_dataset(args.data, args.dataset)
     names = spec.shown if args.machine_names == "shown" else ()
-    model = train_on_instances(instances, args.model,
-                               cache=TaskModelCache(kb=kb, weighting=args.weighting,
-                                                    machine_order=args.machine_order, machine_names=names))
+    cache = TaskModelCache(kb=kb, weighting=args.weighting, machine_order=args.machine_order, machine_names=names)
+    model = train_on_instances(instances, args.model, cache=cache, model_options=options)
     metadata = {"dataset": args.dataset, "kb": str(kb), "weighting": args.weighting,
                 "machine_order": args.machine_order, "machine_names": [list(p) for p in names],
-                "instances": len(instances)}
+                "instances": len(instances), "variant": args.variant}
+    if features:
+        relatedness = (options or {}).get("relatedness", "named")
+        learned = command_features.learn_preferences(instances, cache, relatedness=relatedness)
+        metadata["features"] = command_features.preferences_to_json(learned, relatedness=relatedness)
     save_model(model, args.output, metadata=metadata)
     seconds = time.perf_counter() - start
     if args.json:
@@ -282,7 +312,13 @@ def run_ground(args) -> int:
     cache = TaskModelCache(kb=kb or metadata.get("kb", "cleanup.mln"),
                            machine_order=metadata.get("machine_order", "original"),
                            machine_names=tuple(tuple(p) for p in metadata.get("machine_names", ())))
-    ranked = ground_tokens(model, tokens, cache.space(line, args.colours), grouping="reward")
+    space = cache.space(line, args.colours)
+    if metadata.get("features"):  # a command-features model (train-commands --variant features)
+        from mlnplan.rewards.features import preferences_from_json, with_command_features
+
+        formulas, relatedness = preferences_from_json(metadata["features"], cache.kb)
+        space = with_command_features(space, tokens, formulas, names=cache.machine_names, relatedness=relatedness)
+    ranked = ground_tokens(model, tokens, space, grouping="reward")
     best = ranked[0].task
     try:
         actions = list(plan(state, best, action_space=args.action_space))

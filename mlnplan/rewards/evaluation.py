@@ -44,7 +44,7 @@ from mlnplan.language.models import LanguageModel, make_model, model_names
 
 __all__ = ["Prediction", "EvaluationResult", "evaluate_commands", "evaluate_protocols", "leave_one_out",
            "leave_one_out_runs", "transfer",
-           "train_on_instances", "EVAL_MODELS", "MACHINE_NAMES", "TIE_BREAKS", "PROTOCOLS", "DEFAULT_PROTOCOL", "java_task_order"]
+           "train_on_instances", "EVAL_MODELS", "MACHINE_NAMES", "VARIANTS", "variant_options", "TIE_BREAKS", "PROTOCOLS", "DEFAULT_PROTOCOL", "java_task_order"]
 
 _TIE = 1e-9  # relative difference below which two task probabilities count as tied
 
@@ -60,6 +60,41 @@ TIE_BREAKS: tuple[str, ...] = ("random", "original", "original-java7")
 #: ``merged``: one reward function per set of goal atoms, compared as sets, ties at random.
 PROTOCOLS: dict[str, tuple[str, str]] = {"paper": ("label", "original"), "merged": ("reward", "random")}
 DEFAULT_PROTOCOL = "merged"
+
+#: Model variants (``mlnplan eval commands --variant``, the cross-study table of ``make eval``):
+#: ``{variant: {model: constructor options}}``. *paper*: the paper's models. *backoff*: the same
+#: with backoffs for what a training study never saw (a word or machine word never seen: the word
+#: a machine word names, ``lexical``; a command length never seen with a machine length: the
+#: smoothed length model). *wordnet*: the backoff with WordNet relatedness instead of the named
+#: word alone (:mod:`mlnplan.taxonomy.relatedness`). *features*: *wordnet* plus the command
+#: features of ``kb/command_features.mln``, their weights learned on the training commands by the
+#: engine (:mod:`mlnplan.rewards.features`; see :data:`FEATURE_VARIANTS`).
+VARIANTS: dict[str, dict[str, dict]] = {
+    "paper": {},
+    "backoff": {"bow": {"lexical": 0.5}, "ibm2": {"lexical": 0.5, "length_estimate": "smoothed"}},
+    "wordnet": {"bow": {"lexical": 0.5, "relatedness": "wordnet"},
+                "ibm2": {"lexical": 0.5, "length_estimate": "smoothed", "relatedness": "wordnet"}},
+}
+VARIANTS["features"] = VARIANTS["wordnet"]
+#: The variants that add the learned command features.
+FEATURE_VARIANTS = frozenset({"features"})
+
+
+def variant_options(variant: str, model: str) -> tuple[dict | None, bool]:
+    """``(model_options, features)`` of a model variant (:data:`VARIANTS`) for ``model``.
+
+    >>> variant_options("backoff", "bow")
+    ({'lexical': 0.5}, False)
+    >>> variant_options("paper", "action")
+    (None, False)
+    """
+    if variant not in VARIANTS:
+        raise UnknownMethodError(f"unknown model variant {variant!r}; known: {', '.join(VARIANTS)}")
+    if variant != "paper" and model not in VARIANTS[variant]:
+        raise DataError(f"model variant {variant!r} is for the language models "
+                        f"({', '.join(VARIANTS[variant])}), not {model!r}")
+    options = VARIANTS[variant].get(model)
+    return (dict(options) if options else None), variant in FEATURE_VARIANTS
 
 
 def _reward(label: str, kb) -> frozenset:
@@ -208,13 +243,11 @@ def _predict(fitted, model: str, held: CommandInstance, test: _Test, cache: Task
     ``features``: ``(learned preference formulas, relatedness)`` of a command-features model."""
     space = cache.space(test.state, test.colours)
     if features is not None:
-        from mlnplan.rewards.kb import command_predicates, load_task_model
-        from mlnplan.rewards.mentions import command_evidence
+        from mlnplan.rewards.features import with_command_features
 
         formulas, relatedness = features
-        evidence = command_evidence(held.tokens, cache.state(test.state, test.colours), names=cache.machine_names,
-                                    relatedness=relatedness, predicates=command_predicates(load_task_model(cache.kb)))
-        space = space.with_command(evidence, formulas=formulas)
+        space = with_command_features(space, held.tokens, formulas, names=cache.machine_names,
+                                      relatedness=relatedness)
     ranked_by: dict[str, list] = {}
     out = []
     for protocol, tie_break in runs:
@@ -458,8 +491,8 @@ def evaluate_protocols(data, dataset: str, model: str, *, runs=(("paper", None),
     base) grounds every command of ``dataset`` (this study's knowledge base). ``kb`` replaces
     both knowledge bases; ``machine_names`` as :func:`evaluate_commands` (each study its own).
     ``features``: each study's knowledge base with the command features
-    (:func:`mlnplan.rewards.features.features_kb`), their weights learned on the training
-    commands (each fold's, in leave-one-out). Each result's ``seconds`` is the whole pass's.
+    (:func:`mlnplan.rewards.features.features_kb`; a ``kb`` given must declare them itself), their
+    weights learned on the training commands (each fold's, in leave-one-out). Each result's ``seconds`` is the whole pass's.
     """
     for d in (dataset, train_dataset):
         if d is not None and d not in DATASETS:
@@ -469,11 +502,12 @@ def evaluate_protocols(data, dataset: str, model: str, *, runs=(("paper", None),
     instances = _instances(data, dataset, limit)
 
     def study_kb(s):
-        k = s.kb if kb is None else kb
-        if features:
-            from mlnplan.rewards.features import features_kb
+        if not features:
+            return s.kb if kb is None else kb
+        from mlnplan.rewards.features import check_features_kb, features_kb
 
-            k = features_kb(k)
+        k = features_kb(s.kb) if kb is None else kb  # a kb given is used as it is
+        check_features_kb(k)
         return k
 
     cache = TaskModelCache(kb=study_kb(spec), weighting=weighting, machine_order=machine_order,

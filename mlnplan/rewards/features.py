@@ -23,18 +23,60 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from mlnplan.errors import DataError, ModelFileError
 from mlnplan.logic import Database
 from mlnplan.rewards.hypotheses import hypothesis_database
 from mlnplan.rewards.kb import ASKS, command_predicates, load_task_model, preference_formulas
 from mlnplan.rewards.mentions import command_evidence
 
-__all__ = ["features_kb", "learn_preferences", "training_database", "training_databases"]
+__all__ = ["features_kb", "check_features_kb", "learn_preferences", "training_database", "training_databases",
+           "with_command_features", "preferences_to_json", "preferences_from_json"]
 
 
 def features_kb(kb: str) -> str:
     """The bundled knowledge base with the command features of a bundled task knowledge base
     (``"cleanup.mln"`` -> ``"cleanup_mentions.mln"``)."""
     return kb[: -len(".mln")] + "_mentions.mln" if kb.endswith(".mln") else kb + "_mentions"
+
+
+def check_features_kb(kb) -> None:
+    """Raise :class:`~mlnplan.errors.DataError` unless ``kb`` declares command predicates and has
+    preference formulas (what a command-features model needs; ``kb/command_features.mln`` shows
+    both)."""
+    mln = load_task_model(kb)
+    if not command_predicates(mln):
+        raise DataError(f"{kb}: declares no command predicates (lastMentioned(room), mentions(block)); "
+                        "a command-features model needs them: #include \"command_features.mln\"")
+    if not preference_formulas(mln):
+        raise DataError(f"{kb}: has no preference formulas over asks(h) for the command features to weigh")
+
+
+def with_command_features(space, tokens: Sequence[str], formulas, *, names=(), relatedness: str = "wordnet"):
+    """``space`` (a :class:`~mlnplan.rewards.hypotheses.HypothesisSpace` of a features knowledge
+    base) grounded again with the command evidence of ``tokens`` and the learned preference
+    ``formulas``."""
+    evidence = command_evidence(tokens, space.state, names=names, relatedness=relatedness,
+                                predicates=command_predicates(load_task_model(space.kb)))
+    return space.with_command(evidence, formulas=formulas)
+
+
+def preferences_to_json(formulas, *, relatedness: str) -> dict:
+    """The learned preferences as JSON (a trained model's metadata): each formula's text and weight."""
+    return {"relatedness": relatedness,
+            "preferences": [{"formula": str(wf.formula), "weight": float(wf.weight)} for wf in formulas]}
+
+
+def preferences_from_json(data: dict, kb) -> tuple[tuple, str]:
+    """``(formulas, relatedness)`` from :func:`preferences_to_json` output: the preference formulas
+    of ``kb`` with the saved weights. Raises :class:`~mlnplan.errors.ModelFileError` when the
+    knowledge base's preferences are not the ones the weights were learned for."""
+    prefs = preference_formulas(load_task_model(kb))
+    saved = list((data or {}).get("preferences") or [])
+    texts = [str(wf.formula) for wf in prefs]
+    if [d.get("formula") for d in saved] != texts:
+        raise ModelFileError(f"the model's learned command features ({len(saved)} formulas) are not the "
+                             f"preference formulas of {kb} ({len(texts)}); train again with this knowledge base")
+    return tuple(wf.with_weight(float(d["weight"])) for wf, d in zip(prefs, saved)), data.get("relatedness", "wordnet")
 
 
 def training_database(space, tokens: Sequence[str], posterior, *, names=(), relatedness: str = "wordnet") -> Database:
