@@ -141,3 +141,21 @@ def test_interrupt_a_library_turns_into_an_import_error_is_still_one_line(monkey
     finally:
         signal.signal(signal.SIGINT, previous)
     assert capsys.readouterr().err == "mlnplan: interrupted\n"
+
+
+@pytest.mark.parametrize("argv, command, hint", [
+    (["query", "m.mln", "--query", "Cancer"], "mlnplan query", "--query: did you mean --queries?"),
+    (["eval", "commands", "--data", "x", "--dataset", "expert", "--model", "bow", "--trainon", "expert-md"],
+     "mlnplan eval commands", "--trainon: did you mean --train-on?"),
+    (["plan", "Boil water.", "--wrld=w.json"], "mlnplan plan", "--wrld: did you mean --world?"),
+    (["query", "m.mln", "stray"], "mlnplan query", None),
+])
+def test_unknown_arguments_are_reported_by_the_sub_command_with_close_options(argv, command, hint, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"usage: {command} ")  # the sub-command's usage, not the top level's
+    last = err.strip().splitlines()[-1]
+    assert last.startswith(f"{command}: error: unrecognized arguments: ")
+    assert (hint in last) if hint else "did you mean" not in last

@@ -73,6 +73,42 @@ def build_parser(command: str | None = None):
     return parser
 
 
+def _parse(parser, argv):
+    """``parser.parse_args(argv)``, except that arguments nobody takes are reported by the
+    sub-command's own parser (its usage line, not the top level's) with the options they may be
+    a misspelling of: ``mlnplan query: error: unrecognized arguments: --query (did you mean
+    --queries?)``."""
+    args, extras = parser.parse_known_args(argv)
+    if not extras:
+        return args
+    sub = _subparser(parser, args)
+    hints = []
+    import difflib
+
+    options = [o for a in sub._actions for o in a.option_strings if o.startswith("--")]
+    for word in extras:
+        if word.startswith("--"):
+            close = difflib.get_close_matches(word.split("=", 1)[0], options, n=2, cutoff=0.6)
+            if close:
+                hints.append(f"{word.split('=', 1)[0]}: did you mean {' or '.join(close)}?")
+    sub.error(f"unrecognized arguments: {' '.join(extras)}" + (f" ({'; '.join(hints)})" if hints else ""))
+
+
+def _subparser(parser, args):
+    """The innermost sub-command parser ``args`` went through (``mlnplan eval commands``: the
+    ``commands`` target's)."""
+    import argparse
+
+    while True:
+        actions = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        if not actions:
+            return parser
+        chosen = getattr(args, actions[0].dest, None)
+        if chosen is None or chosen not in actions[0].choices:
+            return parser
+        parser = actions[0].choices[chosen]
+
+
 _SIGINT_SEEN = False
 
 
@@ -118,7 +154,7 @@ def _main(argv=None) -> int:
     try:
         words = sys.argv[1:] if argv is None else list(argv)
         parser = build_parser(next((w for w in words if not w.startswith("-")), None))
-        args = parser.parse_args(argv)
+        args = _parse(parser, argv)
         command = args.command
         if not getattr(args, "run", None):
             parser.print_help(sys.stderr)
