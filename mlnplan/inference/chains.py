@@ -24,7 +24,9 @@ The conditional probabilities of binary atoms and blocks are kept as Rao-Blackwe
 estimates (``rb``), which have far less variance than counting sampled values.
 
 Chains start from a world that satisfies the hard formulas (MaxWalkSAT on the hard formulas,
-a different random start per chain) and never leave the feasible set.
+a different random start per chain) and never leave the feasible set. The start also satisfies,
+as far as MaxWalkSAT can, the near-deterministic soft formulas (:data:`NEAR_HARD_WEIGHT`), which
+the chains may leave.
 
 Example
 -------
@@ -53,6 +55,11 @@ ROW_BLOCK_MAX = 6
 #: get a joint move too (a single-atom move against such weights is accepted with probability
 #: about exp(-STRONG_WEIGHT)).
 STRONG_WEIGHT = 2.0
+#: Soft formulas with |weight| at least this are near-deterministic (a world that violates one is
+#: exp(-10), about 5e-5, times as probable): chains start from a world that satisfies them, as
+#: they do for the hard ones (pracmln writes probability 0 as ``logx(0) = -100``, and a chain
+#: started at random among thousands of those would need many sweeps to satisfy them all).
+NEAR_HARD_WEIGHT = 10.0
 #: How a sweep runs (:class:`Chains`).
 BACKENDS = ("numpy", "numba")
 #: The numba backend is picked when numpy's sweeps would take longer than this (seconds on one
@@ -354,13 +361,14 @@ class Chains:
                 k = int(rng.integers(0, len(ids) + (0 if ex else 1)))
                 if k < len(ids):
                     self.x[c, ids[k]] = 1
-        if self.hard.any():
+        start_groups = tuple(g for g in net.groups if g.hard or abs(g.weight) >= NEAR_HARD_WEIGHT)
+        if start_groups:
             from dataclasses import replace
 
             from mlnplan.inference.maxwalksat import maxwalksat
 
-            hard_net = replace(net, groups=tuple(g for g in net.groups if g.hard),
-                               prior=np.full(net.n_atoms, np.nan))
+            # the hard formulas, and the near-deterministic soft ones with their weights
+            hard_net = replace(net, groups=start_groups, prior=np.full(net.n_atoms, np.nan))
             for c in range(self.n_chains):
                 try:
                     world = maxwalksat(hard_net, seed=rng, restarts=3).world
