@@ -214,6 +214,30 @@ def test_an_executable_instruction_is_labelled_and_needs_its_lead_role(kb):
         "Switch off the oven."
 
 
+def test_a_procedure_whose_title_does_not_cover_the_direct_object_is_not_taken(kb):
+    # "Set the table." (Putting, location = table) used to be the procedure of "Put the apple
+    # on the table." (p 0.93: cutlery, plates and cups): its title leaves out what the
+    # instruction acts on. The sheets' own Putting steps are training instructions that no
+    # sheet refines, so part B learns that against the title's other fits.
+    from mlnplan.plans import evidence as ev
+    from mlnplan.plans.knowledge import default_kb
+    from mlnplan.plans.similarity import default_similarity
+
+    for thing in ("apple", "cup"):
+        p = plan(f"Put the {thing} on the table.", kitchen_world(), kb=kb)
+        assert p.status == "planned" and len(p.steps) == 1 and not p.procedures, thing
+        assert {b.role for b in p.steps[0].bindings} == {"obj_to_be_put", "location"}
+    assert plan("Set the table.", kitchen_world(), kb=kb).procedures[0].title == "Set the table."
+    full = default_kb()
+    sheet = next(s for s in full.sheets if s.title == "Set the table.")
+    sim = default_similarity()
+    atoms = dict(ev.sheet_evidence(("apple.n.01", "table.n.02"), [(0, sheet)], None, sim,
+                                   lead="apple.n.01").atoms)
+    assert any(a.predicate == "lead_unmatched" for a in atoms)
+    atoms = dict(ev.sheet_evidence(("table.n.02",), [(0, sheet)], None, sim, lead="table.n.02").atoms)
+    assert not any(a.predicate == "lead_unmatched" for a in atoms)
+
+
 def test_a_verb_never_evokes_the_core_of_its_antonym(wordnet):
     # without its own sheet, "Switch on the mixer" came out as "Turn off the mixer." (switch on
     # and switch off are siblings in WordNet): the opposite action. Now the robot asks.

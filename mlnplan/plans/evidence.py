@@ -143,10 +143,13 @@ def available(concept: str, world, sim) -> bool:
 
 
 def sheet_evidence(task_senses, candidates, world, sim, *, abstract=(),
-                   findable=None) -> Evidence:
+                   findable=None, lead=None) -> Evidence:
     """Evidence for choosing among ``candidates`` (``(index, Sheet)`` pairs).
 
-    ``task_senses`` are the senses of the instruction's objects. ``findable`` maps a concept
+    ``task_senses`` are the senses of the instruction's objects; ``lead`` the sense of the one
+    it acts on (its direct object), if any: a title that does not cover it
+    (``lead_unmatched``) is about something else ("Set the table." for "Put the apple on the
+    table."). ``findable`` maps a concept
     not in view to the probability (from part D, the engine's) that it is kept in a storage
     place the workspace shows; ``findable(h)`` is the sum of those probabilities over the
     sheet's objects not in view, as a share of its objects (``misfit`` counts them whole).
@@ -165,6 +168,8 @@ def sheet_evidence(task_senses, candidates, world, sim, *, abstract=(),
         if task_senses:
             covered = [any(sim.is_a(s, t) for t in title_objs) for s in task_senses]
             _add(atoms, "unmatched", (h,), 1.0 - sum(covered) / len(covered))
+        if lead is not None and not any(sim.is_a(lead, t) for t in title_objs):
+            _add(atoms, "lead_unmatched", (h,))
         if world is not None:
             needs = [c for c, _ in needed_concepts(sheet)
                      if not any(sim.is_a(c, a) for a in abstract)]

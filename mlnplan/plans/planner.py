@@ -139,8 +139,9 @@ def infer_frame(session, parsed, action) -> TaskFrame:
 
 
 # -- B: the procedure --------------------------------------------------------------------------
-def rank_sheets(session, core, senses) -> tuple[tuple[Procedure, ...], float]:
-    """Candidate sheets of ``core`` ranked by the engine; returns them and P(no sheet)."""
+def rank_sheets(session, core, senses, lead=None) -> tuple[tuple[Procedure, ...], float]:
+    """Candidate sheets of ``core`` ranked by the engine; returns them and P(no sheet).
+    ``lead``: the sense of what the task acts on (:func:`~mlnplan.plans.evidence.sheet_evidence`)."""
     kb = session.kb
     cands = [(i, s) for i, s in enumerate(kb.sheets) if s.steps and s.frame.core == core]
     if not cands:
@@ -151,7 +152,7 @@ def rank_sheets(session, core, senses) -> tuple[tuple[Procedure, ...], float]:
     findable = kept_in_view(needs, session.world, kb=kb, sim=session.sim, mln=session.mln,
                             memo=session.located)
     evidence = ev.sheet_evidence(tuple(senses), cands, session.world, session.sim,
-                                 abstract=session.abstract, findable=findable)
+                                 abstract=session.abstract, findable=findable, lead=lead)
     r = session.infer(evidence)
     probs = r.block("achieved_by", ev.TASK)
     procs = []
@@ -223,13 +224,27 @@ def _expand(session, sheet, senses, depth, steps_out, mentioned):
             core = session.kb.cores.get(frame.core)
             fsenses = [f.sense for r, f in frame.objects if r not in ev.ABSTRACT_ROLES]
             if depth < MAX_DEPTH and core is not None and not core.executable and fsenses:
-                procs, p_none = rank_sheets(session, frame.core, fsenses)
+                procs, p_none = rank_sheets(session, frame.core, fsenses, frame_lead(frame, session.kb))
                 if procs and procs[0].probability > p_none and procs[0].index != sheet_index(session, sheet):
                     sub = session.kb.sheets[procs[0].index]
                     steps_out.append((step.sentence, frame, depth, True))
                     _expand(session, sub, fsenses, depth + 1, steps_out, mentioned)
                     continue
             steps_out.append((step.sentence, frame, depth, False))
+
+
+def task_lead(parsed, action, task) -> str | None:
+    """The sense of what an instruction acts on: its first direct object's (part A's sense)."""
+    rels = ev.argument_relations(parsed, action)
+    return next((s for c, s, _ in task.objects if rels.get(c) == "dobj"), None)
+
+
+def frame_lead(frame, kb) -> str | None:
+    """The sense of what a frame acts on: the filler of its core's lead role
+    (:func:`~mlnplan.plans.evidence.lead_role`), as a sheet's title or step states it."""
+    lead = ev.lead_role(kb.cores.get(frame.core))
+    filler = frame.role(lead) if lead is not None else None
+    return filler.sense if filler is not None else None
 
 
 def sheet_index(session, sheet) -> int:
@@ -340,7 +355,7 @@ def plan(text: str, world: World | None = None, *, kb=None, sim=None, mln=None) 
             if task.core == ev.UNKNOWN_CORE:
                 return _finish(session, Plan(text, UNKNOWN_TASK, task=task,
                                              question=question_for(text)), t0)
-            procs, p_none = rank_sheets(session, task.core, senses)
+            procs, p_none = rank_sheets(session, task.core, senses, task_lead(parsed, action, task))
             core = kb.cores.get(task.core)
             if procs and procs[0].probability >= p_none:
                 if not procedures:

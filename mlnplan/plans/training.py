@@ -169,17 +169,17 @@ def sheet_databases(kb, sim, *, skip=(), seed=0, locator=None) -> list[Database]
     D's weights, which says how likely an object not in view is kept in a place in view
     (``misfit``, :func:`mlnplan.plans.planner.kept_in_view`); ``None``: nothing counts as
     findable."""
-    from mlnplan.plans.planner import kept_in_view
+    from mlnplan.plans.planner import frame_lead, kept_in_view
 
     facts = kb.without(skip)
     dbs = []
 
-    def evidence(senses, cands, world):
+    def evidence(senses, cands, world, lead):
         findable = {}
         if locator is not None:
             needs = [c for _, s in cands for c, _ in ev.needed_concepts(s)]
             findable = kept_in_view(needs, world, kb=facts, sim=sim, mln=locator)
-        return ev.sheet_evidence(senses, cands, world, sim, findable=findable)
+        return ev.sheet_evidence(senses, cands, world, sim, findable=findable, lead=lead)
 
     for hi, sheet in enumerate(kb.sheets):
         if hi in skip or not sheet.steps:
@@ -193,7 +193,8 @@ def sheet_databases(kb, sim, *, skip=(), seed=0, locator=None) -> list[Database]
         cands = [(i, s) for i, s in enumerate(kb.sheets) if s.steps and s.frame.core == core
                  and i not in skip]
         pos = {i: k for k, (i, _) in enumerate(cands)}
-        e = evidence(senses, [(pos[i], s) for i, s in cands], world)
+        lead = frame_lead(sheet.frame, kb)  # the title's: what the instruction acts on
+        e = evidence(senses, [(pos[i], s) for i, s in cands], world, lead)
         dbs.append(_db(e, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
         if needs:
             # the robot's view is partial: one needed object (seeded) is not in view, and the
@@ -204,16 +205,32 @@ def sheet_databases(kb, sim, *, skip=(), seed=0, locator=None) -> list[Database]
             if kept and not ev.available(kept[0], partial, sim):
                 # ... and what it does show may be where the object is kept
                 partial = partial.with_object(WorldObject("place", kept[0]))
-            e3 = evidence(senses, [(pos[i], s) for i, s in cands], partial)
+            e3 = evidence(senses, [(pos[i], s) for i, s in cands], partial, lead)
             dbs.append(_db(e3, [GroundAtom("achieved_by", (ev.TASK, f"h{pos[hi]}"))]))
         same = {i for i, s in cands if s.frame == sheet.frame}
         rest = [(k, s) for k, (i, s) in enumerate(c for c in cands if c[0] not in same)]
-        e2 = evidence(senses, rest, world)
+        e2 = evidence(senses, rest, world, lead)
         values = dict(e2.atoms)
         covered = any(values.get(GroundAtom("title_is_a", (f"h{k}",)), 0) >= 1.0 and
                       values.get(GroundAtom("unmatched", (f"h{k}",)), 0) == 0 for k, _ in rest)
         if not covered:
             dbs.append(_db(e2, [GroundAtom("achieved_by", (ev.TASK, ev.NO_SHEET))]))
+        # the sheet's executable steps are instructions too ("Place the plates on the table.")
+        # that no sheet refines: the robot does them as they are, unless a sheet's title states
+        # exactly that task
+        for step in sheet.steps:
+            for frame in step.frames:
+                spec = kb.cores.get(frame.core)
+                fsenses = [f.sense for r, f in frame.objects if r not in ev.ABSTRACT_ROLES]
+                if spec is None or not spec.executable or not fsenses:
+                    continue
+                scands = [(i, s) for i, s in enumerate(kb.sheets) if s.steps and s.frame.core == frame.core
+                          and i not in skip]
+                if not scands or any(s.frame == frame for _, s in scands):
+                    continue
+                e4 = evidence(fsenses, [(k, s) for k, (_, s) in enumerate(scands)], world,
+                              frame_lead(frame, kb))
+                dbs.append(_db(e4, [GroundAtom("achieved_by", (ev.TASK, ev.NO_SHEET))]))
     return dbs
 
 
