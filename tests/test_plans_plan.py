@@ -282,3 +282,18 @@ def test_plans_in_one_workspace_share_part_ds_answers(wordnet, monkeypatch):
     assert first > 0 and len(calls) == first
     planner.plan("Prepare cereal.", load_world(ROOT / "kb" / "dialogue_kitchen.json"))
     assert len(calls) == 2 * first          # another workspace object: asked again
+
+
+def test_a_compound_of_the_sentence_names_its_own_filler(kb):
+    # "Make iced tea." names ice_tea.n.01 by two words (iced_tea is one of its lemmas): the
+    # sheets do not thereby teach that "tea" alone can mean iced tea, so "Make tea." is a task
+    # the robot asks about instead of planning iced tea (baking soda, the fridge)
+    from mlnplan.plans.similarity import default_similarity
+
+    senses = kb.word_senses(default_similarity())
+    assert "ice_tea.n.01" not in senses.get("tea", ())
+    assert "edible_fruit.n.01" in senses.get("fruit", ())   # a word that is the filler's kind still counts
+    p = plan("Make tea.", kitchen_world(), kb=kb)
+    assert p.status == "unknown_task" and p.question == "How do I make tea?"
+    q = plan("Make iced tea.", kitchen_world(), kb=kb)
+    assert q.planned and q.procedures[0].title == "Make iced tea."

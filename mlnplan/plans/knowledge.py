@@ -175,9 +175,12 @@ def _sheet_word_senses(sheet, sim) -> dict[str, frozenset[str]]:
     for sentence, frame in pairs:
         words = re.findall(r"[A-Za-z]+", sentence)
         lemmas = {x for w in words for x in tx.lemmas(w.lower(), pos="n")[:1]}
+        # two neighbouring words as a compound ("iced tea": iced_tea, a lemma of ice_tea.n.01)
+        lemmas |= {f"{a}_{b}".lower() for a, b in zip(words, words[1:])}
         for _, filler in frame.objects:
-            if lemmas & {n.lower() for n in tx.sense(filler.sense).lemmas}:
-                continue  # a word of the sentence names the filler itself
+            if {x.lower() for x in lemmas} & {n.lower() for n in tx.sense(filler.sense).lemmas}:
+                continue  # a word (or two) of the sentence names the filler itself: "tea" in
+                # "Make iced tea." is not the iced tea, "iced tea" is
             for w in words:
                 for lemma in tx.lemmas(w.lower(), pos="n")[:1]:
                     senses = [x.name for x in tx.senses(lemma, pos="n")]
