@@ -346,3 +346,22 @@ def test_the_robot_says_the_task_back_in_its_own_words(_wn):
     assert r.kind == "learned" and "I now know how to make you a sandwich" in r.text
     [sheet] = d.state.learned
     assert sheet.title == "Make me a sandwich."
+
+
+def test_an_answer_in_one_line_is_split_into_the_steps_it_lists(_wn):
+    # "boil water, put a tea bag in the cup and pour the water into the cup" was one step of
+    # three frames, shown twice around the refinement of its first; each comma- or
+    # "then"-separated instruction is now its own step ("and" keeps one step, as in the sheets)
+    d = _dialogue("plans/milkshake.json")
+    assert d.turn("make tea").kind == "question"
+    r = d.turn("boil water, put a tea bag in the cup and pour the water into the cup")
+    assert r.kind == "learned" and "(2 steps;" in r.text
+    [sheet] = d.state.learned
+    assert [s.sentence for s in sheet.steps] == [
+        "boil water", "put a tea bag in the cup and pour the water into the cup"]
+    assert [[f.core for f in s.frames] for s in sheet.steps] == [["Boiling"], ["Putting", "Pouring"]]
+    d = _dialogue("plans/milkshake.json")
+    d.turn("make a salad")
+    d.turn("Add salt, pepper and oil.")                    # a list of things, not of steps
+    [sheet] = d.state.learned
+    assert [s.sentence for s in sheet.steps] == ["Add salt, pepper and oil."]

@@ -305,7 +305,7 @@ class Dialogue:
                 return state, Reply(f"I did not understand the question {text.strip()!r}. I am "
                                     f"still waiting for an answer: {state.pending.question} "
                                     "(or say 'never mind')", "not_understood")
-            return self._learn(state, _sentences(text))
+            return self._learn(state, _steps_of(_sentences(text)))
         sentences = _sentences(text)
         if len(sentences) > 1:  # one after the other, as if said in turn
             replies = []
@@ -581,6 +581,38 @@ def _title(text: str) -> str:
 
 def _sentences(text: str) -> list[str]:
     return [s.strip() for s in re.split(r"(?<=[.;!?])\s+|;", text) if s.strip(" .;!?")]
+
+
+_CLAUSE = re.compile(r",\s*(?:and\s+)?(?:then\s+)?|\s+then\s+", re.IGNORECASE)
+
+
+def _steps_of(sentences) -> list[str]:
+    """The steps of an answer: its sentences, and a sentence whose comma- or "then"-separated
+    parts are each an instruction of their own ("boil water, put a tea bag in the cup, then
+    pour the water into it") one step per part. Each part must have an action acting on
+    something (an object or a prepositional role): a part without one keeps the sentence
+    whole ("After 10 minutes, put a sieve on the bowl"; "Add salt, pepper and oil", where
+    "pepper and oil" would parse as two bare verbs), and so does "and" ("Fill the kettle with
+    water and start it" is one step, as the sheets have it)."""
+    from mlnplan.errors import MLNError
+    from mlnplan.language.instructions import parse_instruction
+
+    out = []
+    for sentence in sentences:
+        parts = [p.strip(" ,") for p in _CLAUSE.split(sentence) if p.strip(" ,.")]
+        if len(parts) > 1:
+            try:
+                if all(_acts_on_something(parse_instruction(p)) for p in parts):
+                    out.extend(parts)
+                    continue
+            except MLNError:
+                pass
+        out.append(sentence)
+    return out
+
+
+def _acts_on_something(parsed) -> bool:
+    return bool(parsed.actions) and all(a.objects or a.roles for a in parsed.actions)
 
 
 def _unknown(words) -> str:
