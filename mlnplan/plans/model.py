@@ -43,44 +43,13 @@ def plan_model(path=None, *, learned: bool = True):
         return _CACHE[key]
 
 
-def _fingerprint(data: bytes) -> str:
-    """SHA-256 of the model text and of the code that gives a parsed MLN its meaning (the
-    logic and syntax packages), so a pickle of an older parse is never reused."""
-    from mlnplan.resources import source_fingerprint
-
-    return source_fingerprint(b"plan-model-cache-v1\0" + data, ("logic", "syntax"))
-
-
 def cached_parse(path):
-    """``parse_mln(path)``, through a pickle in ``<cache>/plans/`` keyed by
-    :func:`_fingerprint`.
+    """``parse_mln(path)``, kept on disk whatever its time (:mod:`mlnplan.syntax.parse_cache`):
+    a fresh ``mlnplan plan`` reads the parsed model back instead of parsing it, about 0.2 s
+    of a plan's CPU. An unreadable or unwritable cache falls back to parsing."""
+    from mlnplan.syntax.parse_cache import parse_file
 
-    Building the Lark parser of the ``.mln`` grammar costs about 2 s of CPU per process, more
-    than a whole plan; a fresh ``mlnplan plan`` reads the parsed model back in milliseconds
-    instead. An unreadable or unwritable cache falls back to parsing.
-    """
-    import pickle
-
-    from mlnplan.fileio import write_bytes_atomically
-    from mlnplan.taxonomy.wordnet import cache_root
-
-    path = Path(path)
-    data = path.read_bytes()
-    cache = cache_root() / "plans" / f"model-{_fingerprint(data)[:24]}.pickle"
-    try:
-        with open(cache, "rb") as fh:
-            return pickle.load(fh)
-    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
-        pass
-    from mlnplan.syntax import parse_mln
-
-    mln = parse_mln(path)
-    try:
-        cache.parent.mkdir(parents=True, exist_ok=True)
-        write_bytes_atomically(cache, pickle.dumps(mln, protocol=pickle.HIGHEST_PROTOCOL))
-    except OSError:
-        pass
-    return mln
+    return parse_file(Path(path), min_seconds=0.0)
 
 
 @dataclass(frozen=True)

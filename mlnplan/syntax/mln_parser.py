@@ -267,8 +267,13 @@ def parse_mln(source, *, grammar: str = "auto", allow_include_escape: bool = Fal
     'Smokes(x) => Cancer(x)'
     """
     text, file, path = read_source(source)
-    entries = load_entries(text, file=file, path=path, allow_escape=allow_include_escape)
-    return build_mln(entries, grammar=grammar, source=str(path) if path is not None else None)
+    if path is None:
+        entries = load_entries(text, file=file, path=path, allow_escape=allow_include_escape)
+        return build_mln(entries, grammar=grammar, source=None)
+    from mlnplan.syntax.parse_cache import parse_file
+
+    # a file's parse is kept on disk when it was slow (mlnplan.syntax.parse_cache)
+    return parse_file(path, text, file=file, grammar=grammar, allow_include_escape=allow_include_escape)
 
 
 def build_mln(entries, *, grammar: str = "auto", source: str | None = None) -> MLN:
