@@ -77,3 +77,16 @@ def test_options_are_part_of_the_key(tmp_path, cache):
     parse_file(main, min_seconds=0.0, grammar="prac")
     assert len(list(cache.glob("*.pickle"))) == 2
     assert parse_cache.MIN_SECONDS > 0
+
+
+def test_a_project_model_is_kept_too(cache, monkeypatch):
+    from conftest import ROOT
+    from mlnplan.syntax.project import load_project_mln, read_project
+
+    monkeypatch.setattr(parse_cache, "MIN_SECONDS", 0.0)
+    project = read_project(ROOT / "tests" / "data" / "pracmln" / "projects" / "smokers.pracmln")
+    first = load_project_mln(project)
+    assert len(list(cache.glob("*.pickle"))) == 1
+    with monkeypatch.context() as m:
+        _no_parsing(m)
+        assert load_project_mln(project) == first

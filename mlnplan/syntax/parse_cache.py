@@ -19,7 +19,7 @@ import os
 import time
 from pathlib import Path
 
-__all__ = ["MIN_SECONDS", "parse_file"]
+__all__ = ["MIN_SECONDS", "parse_file", "through_cache"]
 
 #: Parses shorter than this (seconds) are not written to the cache.
 MIN_SECONDS = 0.5
@@ -55,7 +55,7 @@ def _fresh(deps) -> bool:
 
 
 def parse_file(path: Path, text: str | None = None, *, file: str | None = None, grammar: str = "auto",
-               allow_include_escape: bool = False, min_seconds: float = MIN_SECONDS):
+               allow_include_escape: bool = False, min_seconds: float | None = None):
     """The :class:`~mlnplan.logic.MLN` of the ``.mln`` file ``path`` (its ``text``, if already
     read), through the cache (module docstring); ``min_seconds``: the shortest parse kept."""
     from mlnplan.syntax.include import disk_opener, load_entries
@@ -77,12 +77,14 @@ def parse_file(path: Path, text: str | None = None, *, file: str | None = None, 
                                opener=recording)
         return build_mln(entries, grammar=grammar, source=str(path))
 
-    return _through_cache(path, text, (grammar, bool(allow_include_escape)), parse, min_seconds)
+    return through_cache(path, text, (grammar, bool(allow_include_escape)), parse, min_seconds)
 
 
-def _through_cache(path: Path, text: str, options: tuple, parse, min_seconds: float):
-    """``parse(record)`` through the cache. ``parse`` gets a function ``record(file, text)``
-    to call for every file ``#include`` reads, and returns the MLN."""
+def through_cache(path: Path, text: str, options: tuple, parse, min_seconds: float | None = None):
+    """``parse(record)`` through the cache, keyed by ``path``, ``text`` and ``options`` (all
+    else the parse reads must be in them, or be recorded). ``parse`` gets a function
+    ``record(file, text)`` to call for every file on disk that ``#include`` reads, and returns
+    the MLN."""
     import pickle
 
     if os.environ.get("MLNPLAN_NO_PARSE_CACHE"):
@@ -100,7 +102,7 @@ def _through_cache(path: Path, text: str, options: tuple, parse, min_seconds: fl
     deps: list[tuple[str, str]] = []
     t0 = time.perf_counter()
     mln = parse(lambda name, included: deps.append((str(name), _sha(included))))
-    if cache is not None and time.perf_counter() - t0 >= min_seconds:
+    if cache is not None and time.perf_counter() - t0 >= (MIN_SECONDS if min_seconds is None else min_seconds):
         from mlnplan.fileio import write_bytes_atomically
 
         try:

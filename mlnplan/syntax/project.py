@@ -39,6 +39,7 @@ Example
 from __future__ import annotations
 
 import ast
+import hashlib
 import json
 import posixpath
 import zipfile
@@ -278,7 +279,7 @@ def read_project(path, *, max_bytes: int | None = None) -> Project:
                    query_conf=confs.get("query.conf", ()), ignored=tuple(ignored))
 
 
-def _project_opener(project: Project, *, allow_escape: bool):
+def _project_opener(project: Project, *, allow_escape: bool, record=None):
     """Includes of a project's model: ``#include "x.mln"`` / ``<x.mln>`` read the member
     ``mlns/x.mln``; with ``allow_escape``, a path that is no member is read from disk
     (relative to the archive's folder)."""
@@ -294,7 +295,10 @@ def _project_opener(project: Project, *, allow_escape: bool):
             key = name if name.startswith(("mlns/", "emlns/")) else f"mlns/{name}"
             return key, f"{project.path}:{key}", members[name], base
         if allow_escape:
-            return disk(stmt, base)
+            got = disk(stmt, base)
+            if record is not None:  # a file on disk: the parse cache checks it before reuse
+                record(got[1], got[2])
+            return got
         loc = Location(stmt.loc.file, stmt.loc.line, stmt.extra.get("column", stmt.loc.column), stmt.loc.text)
         raise IncludeError(located(
             f"#include {stmt.name!r}: the project has no mlns/{name} (mlns/: "
@@ -318,13 +322,24 @@ def load_project_mln(project: Project, name: str | None = None, *, grammar: str 
         raise MLNError(f"{project.path}: the project holds no model (mlns/ is empty)")
     text = project.member("mlns", name)
     file = f"{project.path}:mlns/{name}"
-    opener = _project_opener(project, allow_escape=allow_include_escape)
-    entries = load_entries(text, file=file, path=None, allow_escape=allow_include_escape, opener=opener)
-    if extension:
-        folder = "emlns" if extension in project.names("emlns") else "mlns"
-        entries += load_entries(project.member(folder, extension), file=f"{project.path}:{folder}/{extension}",
-                                path=None, allow_escape=allow_include_escape, opener=opener)
-    return build_mln(entries, grammar=grammar or settings.grammar, source=file)
+    grammar = grammar or settings.grammar
+
+    def parse(record):
+        opener = _project_opener(project, allow_escape=allow_include_escape, record=record)
+        entries = load_entries(text, file=file, path=None, allow_escape=allow_include_escape, opener=opener)
+        if extension:
+            folder = "emlns" if extension in project.names("emlns") else "mlns"
+            entries += load_entries(project.member(folder, extension), file=f"{project.path}:{folder}/{extension}",
+                                    path=None, allow_escape=allow_include_escape, opener=opener)
+        return build_mln(entries, grammar=grammar, source=file)
+
+    # kept parsed on disk when slow (mlnplan.syntax.parse_cache); the key holds every model of
+    # the archive, which its includes and extension may read
+    from mlnplan.syntax.parse_cache import through_cache
+
+    members = tuple(sorted(project.mlns)) + tuple(sorted(project.emlns))
+    digest = hashlib.sha256(repr(members).encode("utf-8", "surrogatepass")).hexdigest()
+    return through_cache(Path(file), text, (grammar, bool(allow_include_escape), extension, digest), parse)
 
 
 def load_project_db(project: Project, name: str, mln: MLN, *, ignore_unknown_predicates: bool = False):
