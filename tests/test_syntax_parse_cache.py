@@ -49,6 +49,7 @@ def test_an_edited_include_or_model_is_parsed_again(tmp_path, cache):
     assert [p.name for p in parse_file(main, min_seconds=0.0).predicates] == ["Smokes", "Cancer", "Friends"]
     main.write_text('#include "decl.mln"\n2.0 Smokes(x) => Cancer(x)\n')
     assert parse_file(main, min_seconds=0.0).formulas[0].weight == 2.0
+    assert len(list(cache.glob("*.pickle"))) == 1    # the edited file's parse replaced the old one
     (tmp_path / "decl.mln").unlink()                 # an include gone: the error, not the old parse
     with pytest.raises(mlnplan.errors.IncludeError):
         parse_file(main, min_seconds=0.0)

@@ -7,7 +7,8 @@ the :class:`~mlnplan.logic.MLN` in ``<cache root>/mln/`` (:func:`mlnplan.resourc
 named by a SHA-256 of the file's text and path, the parse options and the code that gives a
 parsed model its meaning (the ``logic`` and ``syntax`` packages, so an entry made by older code
 is never reused). It also lists every file ``#include`` read and a hash of its text: when one
-of them changed, or is gone, the file is parsed again. Only parses that took at least
+of them changed, or is gone, the file is parsed again, and its new parse replaces the old
+entry (an edited model does not pile up entries). Only parses that took at least
 :data:`MIN_SECONDS` are kept (a small model parses in milliseconds; its entry would only take
 room). An unreadable or unwritable cache, or ``MLNPLAN_NO_PARSE_CACHE=1``, falls back to parsing.
 """
@@ -36,7 +37,8 @@ def _cache_file(path: Path, text: str, options: tuple) -> Path | None:
     key = source_fingerprint(_VERSION + repr((str(path.resolve()), options)).encode() + b"\0"
                              + text.encode("utf-8", "surrogatepass"), ("logic", "syntax"))
     try:
-        return cache_root() / "mln" / f"{key[:32]}.pickle"
+        # named by the file first, so a new parse of an edited file replaces the old one
+        return cache_root() / "mln" / f"{_sha(repr((str(path.resolve()), options)))[:16]}-{key[:32]}.pickle"
     except OSError:
         return None
 
@@ -109,6 +111,10 @@ def through_cache(path: Path, text: str, options: tuple, parse, min_seconds: flo
             cache.parent.mkdir(parents=True, exist_ok=True)
             write_bytes_atomically(cache, pickle.dumps({"mln": mln, "deps": deps},
                                                        protocol=pickle.HIGHEST_PROTOCOL))
+            stem = cache.name.split("-", 1)[0]
+            for old in cache.parent.glob(f"{stem}-*.pickle"):  # earlier versions of this file
+                if old != cache:
+                    old.unlink(missing_ok=True)
         except (OSError, pickle.PicklingError, TypeError, AttributeError):
             pass
     return mln
