@@ -77,29 +77,33 @@ def _resolve(stmt, *, base: Path, root: Path, allow_escape: bool) -> Path:
     return resolved
 
 
-def disk_opener(root: Path, *, allow_escape: bool):
+def disk_opener(root: Path, *, allow_escape: bool, record=None):
     """The opener of includes from files: ``opener(stmt, base) -> (key, file name, text,
-    base of the included file's own includes)``, relative to ``base``, confined to ``root``."""
+    base of the included file's own includes)``, relative to ``base``, confined to ``root``.
+    ``record(path, text)``, if given, hears of every file read (the parse cache checks them
+    before it reuses a parse)."""
     def open_include(stmt, base):
         target = _resolve(stmt, base=base, root=root, allow_escape=allow_escape)
         try:
             included = read_text_file(target)
         except MLNError as exc:
             raise IncludeError(located(f"#include {stmt.name!r}: {exc}", stmt.loc)) from None
+        if record is not None:
+            record(target, included)
         return target, str(target), included, target.parent
 
     return open_include
 
 
 def load_entries(text: str, *, file: str, path: Path | None, allow_escape: bool,
-                 opener=None) -> list[Entry]:
+                 opener=None, record=None) -> list[Entry]:
     """The layout entries of ``text`` with every ``#include`` replaced by an ``"include"``
     entry followed by the included file's entries (recursively). ``opener`` reads an include
-    (default: :func:`disk_opener`; a pracmln project reads its own members)."""
+    (default: :func:`disk_opener`, with ``record``; a pracmln project reads its own members)."""
     root = (path.parent if path is not None else Path.cwd()).resolve()
     stack = [path.resolve()] if path is not None else []
     if opener is None:
-        opener = disk_opener(root, allow_escape=allow_escape)
+        opener = disk_opener(root, allow_escape=allow_escape, record=record)
     return _load(text, file=file, base=root, stack=stack, opener=opener)
 
 

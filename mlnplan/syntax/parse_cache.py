@@ -1,8 +1,8 @@
 """Parsed ``.mln`` files kept on disk, so a large model is parsed once, not at every run.
 
-pracmln's ``meals`` example (2.4 MB, 19,649 lines of conditional probability tables) takes
-about 13 s to parse, most of it Lark's LALR parse of 824,000 tokens; ``mlnplan query`` on it
-again, with other evidence or queries, reads the parse back instead. An entry is a pickle of
+pracmln's ``meals`` example (2.4 MB, 19,649 lines of conditional probability tables) took
+11.5 s to parse, most of it Lark's LALR parse of 824,000 tokens, and 1.5 s to read back:
+``mlnplan query`` on it again, with other evidence or queries, reads the parse back instead. An entry is a pickle of
 the :class:`~mlnplan.logic.MLN` in ``<cache root>/mln/`` (:func:`mlnplan.resources.cache_root`),
 named by a SHA-256 of the file's text and path, the parse options and the code that gives a
 parsed model its meaning (the ``logic`` and ``syntax`` packages, so an entry made by older code
@@ -31,14 +31,15 @@ def _sha(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()
 
 
-def _cache_file(path: Path, text: str, options: tuple) -> Path | None:
+def _cache_file(path: Path, text: str, options: tuple, contents: str) -> Path | None:
     from mlnplan.resources import cache_root, source_fingerprint
 
-    key = source_fingerprint(_VERSION + repr((str(path.resolve()), options)).encode() + b"\0"
-                             + text.encode("utf-8", "surrogatepass"), ("logic", "syntax"))
+    where = repr((str(path.resolve()), options))
+    key = source_fingerprint(_VERSION + where.encode() + b"\0" + text.encode("utf-8", "surrogatepass")
+                             + b"\0" + contents.encode("utf-8", "surrogatepass"), ("logic", "syntax"))
     try:
-        # named by the file first, so a new parse of an edited file replaces the old one
-        return cache_root() / "mln" / f"{_sha(repr((str(path.resolve()), options)))[:16]}-{key[:32]}.pickle"
+        # named by the file and options first, so a new parse of an edited file replaces the old one
+        return cache_root() / "mln" / f"{_sha(where)[:16]}-{key[:32]}.pickle"
     except OSError:
         return None
 
@@ -60,7 +61,7 @@ def parse_file(path: Path, text: str | None = None, *, file: str | None = None, 
                allow_include_escape: bool = False, min_seconds: float | None = None):
     """The :class:`~mlnplan.logic.MLN` of the ``.mln`` file ``path`` (its ``text``, if already
     read), through the cache (module docstring); ``min_seconds``: the shortest parse kept."""
-    from mlnplan.syntax.include import disk_opener, load_entries
+    from mlnplan.syntax.include import load_entries
     from mlnplan.syntax.mln_parser import build_mln
     from mlnplan.syntax.source import read_text_file
 
@@ -68,30 +69,24 @@ def parse_file(path: Path, text: str | None = None, *, file: str | None = None, 
     text = read_text_file(path) if text is None else text
 
     def parse(record):
-        opener = disk_opener(path.parent.resolve(), allow_escape=allow_include_escape)
-
-        def recording(stmt, base):
-            got = opener(stmt, base)
-            record(got[1], got[2])
-            return got
-
         entries = load_entries(text, file=file or str(path), path=path, allow_escape=allow_include_escape,
-                               opener=recording)
+                               record=record)
         return build_mln(entries, grammar=grammar, source=str(path))
 
     return through_cache(path, text, (grammar, bool(allow_include_escape)), parse, min_seconds)
 
 
-def through_cache(path: Path, text: str, options: tuple, parse, min_seconds: float | None = None):
-    """``parse(record)`` through the cache, keyed by ``path``, ``text`` and ``options`` (all
-    else the parse reads must be in them, or be recorded). ``parse`` gets a function
-    ``record(file, text)`` to call for every file on disk that ``#include`` reads, and returns
-    the MLN."""
+def through_cache(path: Path, text: str, options: tuple, parse, min_seconds: float | None = None, *,
+                  contents: str = ""):
+    """``parse(record)`` through the cache, keyed by ``path``, ``text``, ``options`` and
+    ``contents`` (whatever else the parse reads that is not a file on disk: a project's other
+    models). ``parse`` gets a function ``record(file, text)`` to call for every file on disk
+    that ``#include`` reads, and returns the MLN."""
     import pickle
 
     if os.environ.get("MLNPLAN_NO_PARSE_CACHE"):
-        return parse(lambda name, included: None)
-    cache = _cache_file(path, text, options)
+        return parse(None)
+    cache = _cache_file(path, text, options, contents)
     if cache is not None:
         try:
             with open(cache, "rb") as fh:

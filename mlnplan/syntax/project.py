@@ -39,7 +39,6 @@ Example
 from __future__ import annotations
 
 import ast
-import hashlib
 import json
 import posixpath
 import zipfile
@@ -285,7 +284,7 @@ def _project_opener(project: Project, *, allow_escape: bool, record=None):
     (relative to the archive's folder)."""
     from mlnplan.syntax.include import disk_opener
 
-    disk = disk_opener(Path(project.path).resolve().parent, allow_escape=allow_escape)
+    disk = disk_opener(Path(project.path).resolve().parent, allow_escape=allow_escape, record=record)
     members = dict(project.mlns) | {f"mlns/{n}": t for n, t in project.mlns}
     members |= {f"emlns/{n}": t for n, t in project.emlns}
 
@@ -295,10 +294,7 @@ def _project_opener(project: Project, *, allow_escape: bool, record=None):
             key = name if name.startswith(("mlns/", "emlns/")) else f"mlns/{name}"
             return key, f"{project.path}:{key}", members[name], base
         if allow_escape:
-            got = disk(stmt, base)
-            if record is not None:  # a file on disk: the parse cache checks it before reuse
-                record(got[1], got[2])
-            return got
+            return disk(stmt, base)
         loc = Location(stmt.loc.file, stmt.loc.line, stmt.extra.get("column", stmt.loc.column), stmt.loc.text)
         raise IncludeError(located(
             f"#include {stmt.name!r}: the project has no mlns/{name} (mlns/: "
@@ -337,9 +333,9 @@ def load_project_mln(project: Project, name: str | None = None, *, grammar: str 
     # the archive, which its includes and extension may read
     from mlnplan.syntax.parse_cache import through_cache
 
-    members = tuple(sorted(project.mlns)) + tuple(sorted(project.emlns))
-    digest = hashlib.sha256(repr(members).encode("utf-8", "surrogatepass")).hexdigest()
-    return through_cache(Path(file), text, (grammar, bool(allow_include_escape), extension, digest), parse)
+    members = repr(tuple(sorted(project.mlns)) + tuple(sorted(project.emlns)))
+    return through_cache(Path(file), text, (grammar, bool(allow_include_escape), extension), parse,
+                         contents=members)
 
 
 def load_project_db(project: Project, name: str, mln: MLN, *, ignore_unknown_predicates: bool = False):
